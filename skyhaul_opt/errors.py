@@ -1,0 +1,49 @@
+"""Exceptions that carry a one-line, user-facing message.
+
+The command line turns every :class:`SkyhaulError` into one line on stderr and a non-zero exit
+code, never a traceback. Anything else that escapes is a bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+
+class SkyhaulError(Exception):
+    """Base class of every error the toolkit reports to a user."""
+
+    exit_code = 2
+
+
+class InputError(SkyhaulError):
+    """A file or an argument is malformed.
+
+    Parameters
+    ----------
+    source
+        The file name (or ``"<argument>"``) the problem is in.
+    path
+        The field path inside the file, e.g. ``"applications[2].demand_mbps"``; empty when the
+        problem concerns the whole file.
+    problem
+        What is wrong, e.g. ``"must be > 0, got -5"``.
+    """
+
+    exit_code = 2
+
+    def __init__(self, source: str, path: str, problem: str) -> None:
+        self.source = source
+        self.path = path
+        self.problem = problem
+        where = f"{source}: {path}" if path else source
+        super().__init__(f"{where}: {problem}")
+
+
+class InfeasibleInstanceError(SkyhaulError):
+    """An instance has a session that no configuration can serve."""
+
+    exit_code = 3
+
+
+class NoSolutionError(SkyhaulError):
+    """A solver finished without a configuration that the verifier accepts."""
+
+    exit_code = 3

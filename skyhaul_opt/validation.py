@@ -1,0 +1,153 @@
+"""Turn pydantic validation errors into one-line :class:`~skyhaul_opt.errors.InputError` s.
+
+The typed file models are pydantic models in strict mode with unknown keys forbidden. Their
+errors are rewritten here into the toolkit's style, ``file: field.path[2].name: problem``,
+with the offending value quoted, e.g. ``exp.json: applications[2].demand_mbps: must be > 0,
+got -5``.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from typing import Any, TypeVar
+
+import pydantic
+
+from skyhaul_opt.errors import InputError
+
+Model = TypeVar("Model", bound=pydantic.BaseModel)
+
+_TYPE_NAMES = {
+    "float_type": "a number",
+    "int_type": "an integer",
+    "string_type": "a string",
+    "bool_type": "true or false",
+    "list_type": "an array",
+    "tuple_type": "an array",
+    "dict_type": "an object",
+    "model_type": "an object",
+    "model_attributes_type": "an object",
+}
+
+
+def json_type_name(value: Any) -> str:
+    """Name of the JSON type of a parsed value, as a user would call it."""
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "boolean"
+    if isinstance(value, int | float):
+        return "number"
+    if isinstance(value, str):
+        return "string"
+    if isinstance(value, list):
+        return "array"
+    if isinstance(value, dict):
+        return "object"
+    return type(value).__name__
+
+
+def show_value(value: Any) -> str:
+    """Short rendering of an offending value in JSON notation."""
+    if isinstance(value, float) and value != value:
+        return "NaN"
+    if isinstance(value, dict):
+        return "an object"
+    if isinstance(value, list):
+        return "an array"
+    try:
+        text = json.dumps(value, allow_nan=True)
+    except (TypeError, ValueError):
+        text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def field_path(location: Sequence[int | str]) -> str:
+    """Render a pydantic location tuple as ``a.b[2].c``."""
+    text = ""
+    for part in location:
+        if isinstance(part, int):
+            text += f"[{part}]"
+        else:
+            text += f".{part}" if text else str(part)
+    return text
+
+
+def describe_error(error: dict[str, Any]) -> str:
+    """The problem part of one pydantic error, in the toolkit's words."""
+    kind = error["type"]
+    context = error.get("ctx", {})
+    value = error.get("input")
+    got = f"got {show_value(value)}"
+    bounds = {
+        "greater_than": ("> ", "gt"),
+        "greater_than_equal": (">= ", "ge"),
+        "less_than": ("< ", "lt"),
+        "less_than_equal": ("<= ", "le"),
+    }
+    if kind in bounds:
+        symbol, key = bounds[kind]
+        return f"must be {symbol}{context[key]}, {got}"
+    if kind == "finite_number":
+        return f"must be a finite number, {got}"
+    if kind == "missing":
+        return "required field is missing"
+    if kind == "extra_forbidden":
+        return "unknown key"
+    if kind in _TYPE_NAMES:
+        return f"must be {_TYPE_NAMES[kind]}, got {json_type_name(value)} {show_value(value)}"
+    if kind == "literal_error":
+        return f"must be one of {context.get('expected')}, {got}"
+    if kind == "too_short":
+        return f"must have at least {context.get('min_length')} item(s), got {len(value)}"
+    if kind == "too_long":
+        return f"must have at most {context.get('max_length')} item(s), got {len(value)}"
+    if kind == "value_error":
+        return str(error["msg"]).removeprefix("Value error, ")
+    return str(error["msg"])
+
+
+def to_input_error(
+    source: str, exc: pydantic.ValidationError, prefix: Sequence[int | str] = ()
+) -> InputError:
+    """Convert a validation error into one :class:`InputError` (the first problem)."""
+    errors = exc.errors(include_url=False)
+    first = errors[0]
+    problem = describe_error(first)
+    if len(errors) > 1:
+        problem += f" (and {len(errors) - 1} more problem(s))"
+    return InputError(source, field_path((*prefix, *first["loc"])), problem)
+
+
+def validate(model: type[Model], raw: Any, source: str, prefix: Sequence[int | str] = ()) -> Model:
+    """Validate a raw document against a file model (layer 2 of every reader).
+
+    Parameters
+    ----------
+    model
+        The pydantic model of the file format.
+    raw
+        The parsed JSON document.
+    source
+        Name used in error messages.
+    prefix
+        Location of ``raw`` inside its file, prepended to error paths.
+
+    Returns
+    -------
+    Model
+        The validated model.
+
+    Raises
+    ------
+    InputError
+        With the first problem found, naming its field path.
+    """
+    if not isinstance(raw, dict):
+        problem = f"must be a JSON object, got {json_type_name(raw)}"
+        raise InputError(source, field_path(prefix), problem)
+    try:
+        return model.model_validate(raw)
+    except pydantic.ValidationError as exc:
+        raise to_input_error(source, exc, prefix) from None
