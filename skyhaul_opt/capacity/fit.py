@@ -1,0 +1,187 @@
+"""Fit a capacity profile to measurements by weighted least squares.
+
+The paper fits ``C = a D^2 + b dphi^2 + c dphi D + d D + e dphi + f`` with "a weighted
+least-square regression approach that accounts for heteroscedasticity of the throughput".
+We do the same by feasible generalized least squares:
+
+1. ordinary least squares on the connected samples (throughput > 0 and below the cap, which
+   censors them) gives fitted values ``y_hat``; samples predicted within two standard
+   deviations of the cap are then left out too, since the cap truncates their distribution;
+2. the variance is modelled as ``Var = s^2 y_hat^p``: ``p`` is the slope of
+   ``log(residual^2)`` against ``log(y_hat)`` (``p = 2`` for noise proportional to
+   throughput, ``p = 0`` for constant noise);
+3. weighted least squares with weights ``y_hat^-p``; steps 2-3 repeat until the coefficients
+   settle.
+
+``dphi`` enters as ``|angle|``: the model is symmetric in the sign of the angle.
+
+References
+----------
+J. Wooldridge, *Introductory Econometrics*, section 8.4 (feasible GLS for heteroskedasticity).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from skyhaul_opt.capacity.measurements import Measurements
+from skyhaul_opt.capacity.profile import RadioProfile
+from skyhaul_opt.errors import InputError
+
+COEFFICIENTS = ("a", "b", "c", "d", "e", "f")
+MIN_ROWS = 12
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """A fitted profile with the fit's statistics.
+
+    Attributes
+    ----------
+    profile
+        The fitted profile.
+    r2_weighted, r2
+        Coefficient of determination with and without the weights.
+    residual_std
+        Standard deviation of the residuals (Mbps).
+    relative_residual_std
+        Standard deviation of ``residual / fitted``.
+    variance_power
+        ``p`` of the variance model ``Var ~ y_hat^p``.
+    rows_used, rows_excluded
+        Samples in the fit, and samples left out (no link, at the cap, or predicted so close
+        to the cap that it truncates their distribution).
+    iterations
+        Re-weighting rounds.
+    """
+
+    profile: RadioProfile
+    r2_weighted: float
+    r2: float
+    residual_std: float
+    relative_residual_std: float
+    variance_power: float
+    rows_used: int
+    rows_excluded: int
+    iterations: int
+
+    def statistics(self) -> dict[str, float | int | str]:
+        """The statistics as a JSON-ready dict (recorded in the profile file)."""
+        return {
+            "method": "feasible GLS, variance ~ fitted^p",
+            "r2_weighted": self.r2_weighted,
+            "r2": self.r2,
+            "residual_std_mbps": self.residual_std,
+            "relative_residual_std": self.relative_residual_std,
+            "variance_power": self.variance_power,
+            "rows_used": self.rows_used,
+            "rows_excluded": self.rows_excluded,
+            "iterations": self.iterations,
+        }
+
+
+def design_matrix(distance: np.ndarray, angle_deg: np.ndarray) -> np.ndarray:
+    """Columns ``D^2, u^2, u D, D, u, 1`` with ``u = |angle|`` (the order of ``a..f``)."""
+    u = np.abs(angle_deg)
+    return np.column_stack([distance**2, u**2, u * distance, distance, u, np.ones_like(distance)])
+
+
+def fit_profile(
+    data: Measurements,
+    name: str = "fitted",
+    threshold: float = 100.0,
+    cap: float = 1000.0,
+    max_iterations: int = 20,
+    source: str = "<measurements>",
+) -> FitResult:
+    """Fit the capacity model to measurements.
+
+    Parameters
+    ----------
+    data
+        The samples.
+    name
+        Name of the fitted profile.
+    threshold, cap
+        Threshold and cap (Mbps) of the fitted profile; samples at the cap are censored and
+        left out.
+    max_iterations
+        Upper bound on re-weighting rounds.
+    source
+        Name used in error messages.
+
+    Returns
+    -------
+    FitResult
+        The profile and the statistics of the fit.
+
+    Raises
+    ------
+    InputError
+        With too few connected samples, or when the samples cannot determine the six
+        coefficients.
+    """
+    keep = (data.throughput > 0) & (data.throughput < cap)
+    used = int(keep.sum())
+    if used < MIN_ROWS:
+        raise InputError(source, "", f"only {used} connected samples, need at least {MIN_ROWS}")
+    x = design_matrix(data.distance[keep], data.angle_deg[keep])
+    y = data.throughput[keep]
+    if np.linalg.matrix_rank(x) < x.shape[1]:
+        problem = "the samples do not determine the model (need several distances and angles)"
+        raise InputError(source, "", problem)
+
+    beta = np.linalg.lstsq(x, y, rcond=None)[0]
+    power = 0.0
+    weights = np.ones_like(y)
+    inside = np.ones_like(y, dtype=bool)
+    iterations = 0
+    for iterations in range(1, max_iterations + 1):  # noqa: B007 - used after the loop
+        fitted = np.maximum(x @ beta, 1e-6 * np.max(y))
+        residual = y - fitted
+        usable = inside & (np.abs(residual) > 0)
+        slope = np.polyfit(np.log(fitted[usable]), np.log(residual[usable] ** 2), 1)[0]
+        power = float(np.clip(slope, 0.0, 4.0))
+        weights = fitted**-power
+        # Samples whose distribution the cap truncates are biased low: leave out those
+        # predicted within two standard deviations of the cap.
+        spread = np.sqrt(np.mean(weights[usable] * residual[usable] ** 2) * fitted**power)
+        inside = fitted + 2.0 * spread < cap
+        if inside.sum() < MIN_ROWS:
+            inside[:] = True
+        root = np.sqrt(weights * inside)
+        new_beta = np.linalg.lstsq(x * root[:, None], y * root, rcond=None)[0]
+        settled = np.allclose(new_beta, beta, rtol=1e-10, atol=1e-12)
+        beta = new_beta
+        if settled:
+            break
+    weights = weights[inside]
+    x, y = x[inside], y[inside]
+    used = int(inside.sum())
+
+    fitted = x @ beta
+    residual = y - fitted
+    mean_w = np.sum(weights * y) / np.sum(weights)
+    r2_weighted = 1.0 - np.sum(weights * residual**2) / np.sum(weights * (y - mean_w) ** 2)
+    r2 = 1.0 - np.sum(residual**2) / np.sum((y - y.mean()) ** 2)
+    relative = residual / np.maximum(np.abs(fitted), 1e-9)
+    profile = RadioProfile(
+        name,
+        *(float(v) for v in beta),
+        threshold=threshold,
+        cap=cap,
+        description=f"fitted by skyhaul capacity fit to {used} samples from {source}",
+    )
+    return FitResult(
+        profile=profile,
+        r2_weighted=float(r2_weighted),
+        r2=float(r2),
+        residual_std=float(np.std(residual)),
+        relative_residual_std=float(np.std(relative)),
+        variance_power=power,
+        rows_used=used,
+        rows_excluded=len(data) - used,
+        iterations=iterations,
+    )

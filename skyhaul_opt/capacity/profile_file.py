@@ -1,0 +1,158 @@
+"""Radio profile files: the JSON format, bundled profiles and reading/writing.
+
+A profile file holds the model coefficients, the threshold and the cap::
+
+    {"name": "wap60g-paper", "description": "...",
+     "coefficients": {"a": -0.0056818, "b": -0.0576923, "c": -0.0786713,
+                      "d": 0, "e": 0, "f": 1009.0909},
+     "threshold_mbps": 100, "cap_mbps": 1000}
+
+``skyhaul capacity fit`` writes the same format, with an extra ``fit`` object that records
+the fit's statistics. Bundled profiles are such files in ``instances/radios/`` and are
+referred to by name.
+"""
+
+from __future__ import annotations
+
+import os
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import pydantic
+
+from skyhaul_opt.capacity.profile import RadioProfile
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
+from skyhaul_opt.validation import validate
+
+_STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+
+
+class Coefficients(pydantic.BaseModel):
+    """Coefficients ``a..f`` of the capacity surface (metres, degrees, Mbps)."""
+
+    model_config = _STRICT
+    a: float = pydantic.Field(description="D^2 coefficient (Mbps/m^2)")
+    b: float = pydantic.Field(description="alpha^2 coefficient (Mbps/deg^2), per end")
+    c: float = pydantic.Field(description="|alpha| D coefficient (Mbps/(deg m)), per end")
+    d: float = pydantic.Field(description="D coefficient (Mbps/m)")
+    e: float = pydantic.Field(description="|alpha| coefficient (Mbps/deg), per end")
+    f: float = pydantic.Field(description="constant (Mbps)")
+
+
+class ProfileSpec(pydantic.BaseModel):
+    """Inline radio profile: coefficients with threshold and cap."""
+
+    model_config = _STRICT
+    name: str = pydantic.Field(default="inline", min_length=1)
+    description: str = ""
+    coefficients: Coefficients
+    threshold_mbps: float = pydantic.Field(default=100.0, gt=0)
+    cap_mbps: float = pydantic.Field(default=1000.0, gt=0)
+
+
+class ProfileFile(ProfileSpec):
+    """A profile file; ``fit`` holds the statistics written by ``skyhaul capacity fit``."""
+
+    fit: dict[str, Any] | None = None
+
+
+def profile_from_spec(spec: ProfileSpec, source: str, path: str) -> RadioProfile:
+    """Build a :class:`RadioProfile` from a validated spec and check that it is usable.
+
+    Raises
+    ------
+    InputError
+        When the coefficients cannot describe a radio (see :meth:`RadioProfile.problems`).
+    """
+    k = spec.coefficients
+    profile = RadioProfile(
+        name=spec.name,
+        a=k.a,
+        b=k.b,
+        c=k.c,
+        d=k.d,
+        e=k.e,
+        f=k.f,
+        threshold=spec.threshold_mbps,
+        cap=spec.cap_mbps,
+        description=spec.description,
+    )
+    problems = profile.problems()
+    if problems:
+        key, problem = problems[0]
+        raise InputError(source, f"{path}.{key}" if path else key, problem)
+    return profile
+
+
+def read_profile(path: str | os.PathLike[str]) -> RadioProfile:
+    """Read a profile file.
+
+    Raises
+    ------
+    InputError
+        When the file is missing, malformed or describes no usable radio.
+    """
+    source = Path(path).name
+    spec = validate(ProfileFile, read_json(path), source)
+    return profile_from_spec(spec, source, "")
+
+
+def profile_document(profile: RadioProfile, fit: dict[str, Any] | None = None) -> dict:
+    """The JSON document of a profile file."""
+    document: dict[str, Any] = {
+        "name": profile.name,
+        "description": profile.description,
+        "coefficients": {k: getattr(profile, k) for k in "abcdef"},
+        "threshold_mbps": profile.threshold,
+        "cap_mbps": profile.cap,
+    }
+    if fit is not None:
+        document["fit"] = fit
+    return document
+
+
+def write_profile(
+    profile: RadioProfile, path: str | os.PathLike[str], fit: dict[str, Any] | None = None
+) -> None:
+    """Write a profile file atomically."""
+    atomic_write_text(path, dumps_json(profile_document(profile, fit)))
+
+
+def bundled_profile_dirs() -> list[Path]:
+    """Where bundled profiles are looked up, in order.
+
+    An installed wheel carries them inside the package; a source checkout (and an editable
+    install) reads them from the repository's ``instances/radios``.
+    """
+    dirs = []
+    packaged = Path(str(resources.files("skyhaul_opt.capacity"))) / "bundled_profiles"
+    if packaged.is_dir():
+        dirs.append(packaged)
+    checkout = Path(__file__).resolve().parents[2] / "instances" / "radios"
+    if checkout.is_dir():
+        dirs.append(checkout)
+    return dirs
+
+
+def bundled_profile_names() -> list[str]:
+    """Names of the bundled profiles."""
+    names = {p.stem for d in bundled_profile_dirs() for p in d.glob("*.json")}
+    return sorted(names)
+
+
+def load_bundled_profile(name: str, source: str = "<argument>", path: str = "") -> RadioProfile:
+    """Load a bundled profile by name.
+
+    Raises
+    ------
+    InputError
+        When no bundled profile has that name; the message lists the known ones.
+    """
+    for directory in bundled_profile_dirs():
+        candidate = directory / f"{name}.json"
+        if candidate.is_file():
+            return read_profile(candidate)
+    known = ", ".join(bundled_profile_names()) or "none installed"
+    raise InputError(source, path, f'unknown radio profile "{name}" (known: {known})')
