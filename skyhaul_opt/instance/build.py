@@ -1,0 +1,228 @@
+"""Read instance files: text -> raw dict -> validated, typed :class:`Instance`.
+
+Layer 1 is :func:`skyhaul_opt.fileio.read_json`, layer 2 the pydantic model in
+:mod:`skyhaul_opt.instance.schema`, layer 3 this module: cross-field checks, unit conversion
+to radians, and resolution of the radio profile.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+from skyhaul_opt.capacity.profile import RadioProfile
+from skyhaul_opt.capacity.profile_file import (
+    ProfileSpec,
+    bundled_profile_names,
+    load_bundled_profile,
+    profile_from_spec,
+    read_profile,
+)
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.fileio import read_json
+from skyhaul_opt.geometry import TWO_PI, wrap_angle
+from skyhaul_opt.instance.model import (
+    GS_ID,
+    AltitudeBand,
+    Application,
+    FlightParameters,
+    GeodeticOrigin,
+    Instance,
+    RadioLayout,
+)
+from skyhaul_opt.instance.schema import (
+    AltitudeSpec,
+    ApplicationSpec,
+    InstanceFile,
+)
+from skyhaul_opt.validation import validate
+
+# Two UAVs closer than this (m) are taken to be at the same point.
+COINCIDENT_M = 1e-6
+
+
+def read_instance(path: str | os.PathLike[str]) -> Instance:
+    """Read and validate an instance file.
+
+    Parameters
+    ----------
+    path
+        The JSON instance file.
+
+    Returns
+    -------
+    Instance
+        The typed instance.
+
+    Raises
+    ------
+    InputError
+        With a one-line message naming the file, the field path and the problem.
+    """
+    path = Path(path)
+    return instance_from_document(read_json(path), source=path.name, base_dir=path.parent)
+
+
+def instance_from_document(
+    raw: Any, source: str = "<document>", base_dir: str | os.PathLike[str] = "."
+) -> Instance:
+    """Validate a parsed instance document (layers 2 and 3).
+
+    Parameters
+    ----------
+    raw
+        The parsed JSON document.
+    source
+        Name used in error messages.
+    base_dir
+        Directory that relative profile file references are resolved against.
+
+    Returns
+    -------
+    Instance
+        The typed instance.
+
+    Raises
+    ------
+    InputError
+        On the first problem found.
+    """
+    spec = validate(InstanceFile, raw, source)
+    profile = _resolve_profile(spec.radio_profile, source, Path(base_dir))
+    ground_station = _layout(
+        spec.ground_station.radios, spec.ground_station.offsets_deg, source, "ground_station"
+    )
+    relays = _layout(spec.relays.radios, spec.relays.offsets_deg, source, "relays")
+    applications = tuple(_application(a, i, source) for i, a in enumerate(spec.applications))
+    altitude = _altitude(spec.altitude, source)
+    flight = FlightParameters(
+        horizontal_speed=spec.flight.horizontal_speed_mps,
+        climb_rate=spec.flight.climb_rate_mps,
+        safety_distance=spec.flight.safety_distance_m,
+    )
+    _check_applications(spec.applications, applications, flight.safety_distance, source)
+    origin = None
+    if spec.origin is not None:
+        origin = GeodeticOrigin(spec.origin.lat, spec.origin.lon, spec.origin.amsl_m)
+    return Instance(
+        name=spec.name,
+        description=spec.description,
+        profile=profile,
+        ground_station=ground_station,
+        relay_radios=relays,
+        max_relays=spec.relays.max_fleet,
+        applications=applications,
+        altitude=altitude,
+        flight=flight,
+        origin=origin,
+        source=source,
+    )
+
+
+def _resolve_profile(reference: Any, source: str, base_dir: Path) -> RadioProfile:
+    field = "radio_profile"
+    if isinstance(reference, str):
+        return load_bundled_profile(reference, source, field)
+    if isinstance(reference, dict) and "file" in reference:
+        extra = sorted(set(reference) - {"file"})
+        if extra:
+            raise InputError(source, f"{field}.{extra[0]}", "unknown key")
+        name = reference["file"]
+        if not isinstance(name, str) or not name:
+            raise InputError(source, f"{field}.file", "must be a file name")
+        target = base_dir / name
+        if not target.is_file():
+            raise InputError(source, f"{field}.file", f"no such profile file: {name}")
+        return read_profile(target)
+    if isinstance(reference, dict):
+        spec = validate(ProfileSpec, reference, source, prefix=(field,))
+        return profile_from_spec(spec, source, field)
+    known = ", ".join(bundled_profile_names())
+    raise InputError(
+        source,
+        field,
+        f"must be a bundled profile name ({known}), {{'file': ...}} or inline coefficients",
+    )
+
+
+def _layout(radios: int | str, offsets_deg: list[float] | None, source: str, path: str):
+    if radios == "unlimited":
+        if offsets_deg is not None:
+            raise InputError(source, f"{path}.offsets_deg", 'not allowed with "unlimited" radios')
+        return RadioLayout(None)
+    assert isinstance(radios, int)
+    if offsets_deg is None:
+        return RadioLayout.equally_spaced(radios)
+    if len(offsets_deg) != radios:
+        problem = f"must list one offset per radio ({radios}), got {len(offsets_deg)}"
+        raise InputError(source, f"{path}.offsets_deg", problem)
+    offsets = tuple(math.radians(o) % TWO_PI for o in offsets_deg)
+    for i, first in enumerate(offsets):
+        for j in range(i):
+            if abs(float(wrap_angle(first - offsets[j]))) < 1e-9:
+                problem = f"radios {j} and {i} point the same way ({offsets_deg[i]} deg)"
+                raise InputError(source, f"{path}.offsets_deg[{i}]", problem)
+    return RadioLayout(offsets)
+
+
+def _application(spec: ApplicationSpec, index: int, source: str) -> Application:
+    if spec.x is not None and spec.y is not None:
+        x, y = spec.x, spec.y
+    else:
+        assert spec.r is not None and spec.theta_deg is not None
+        theta = math.radians(spec.theta_deg)
+        x, y = spec.r * math.cos(theta), spec.r * math.sin(theta)
+    if spec.id == GS_ID:
+        raise InputError(source, f"applications[{index}].id", f'"{GS_ID}" is the ground station')
+    if math.hypot(x, y) < COINCIDENT_M:
+        problem = "position coincides with the ground station at the origin"
+        raise InputError(source, f"applications[{index}]", problem)
+    directions = ("upstream", "downstream") if spec.direction == "both" else (spec.direction,)
+    return Application(spec.id, float(x), float(y), spec.demand_mbps, directions)
+
+
+def _check_applications(
+    specs: list[ApplicationSpec],
+    applications: tuple[Application, ...],
+    safety_distance: float,
+    source: str,
+) -> None:
+    first_index: dict[str, int] = {}
+    for index, spec in enumerate(specs):
+        if spec.id in first_index:
+            problem = (
+                f'duplicate id "{spec.id}" (first used by applications[{first_index[spec.id]}])'
+            )
+            raise InputError(source, f"applications[{index}].id", problem)
+        first_index[spec.id] = index
+    for i, app in enumerate(applications):
+        if app.radius < safety_distance:
+            problem = (
+                f"{app.radius:.2f} m from the ground station, closer than the safety distance"
+                f" {safety_distance:g} m"
+            )
+            raise InputError(source, f"applications[{i}]", problem)
+        for j in range(i):
+            other = applications[j]
+            gap = math.hypot(app.x - other.x, app.y - other.y)
+            if gap < safety_distance:
+                problem = (
+                    f"{gap:.2f} m from applications[{j}] ({other.id}), closer than the safety"
+                    f" distance {safety_distance:g} m"
+                )
+                raise InputError(source, f"applications[{i}]", problem)
+
+
+def _altitude(spec: AltitudeSpec, source: str) -> AltitudeBand:
+    if spec.floor_m >= spec.ceiling_m:
+        problem = f"must be below ceiling_m ({spec.ceiling_m}), got {spec.floor_m}"
+        raise InputError(source, "altitude.floor_m", problem)
+    if not spec.floor_m <= spec.operating_m <= spec.ceiling_m:
+        problem = (
+            f"must lie between floor_m ({spec.floor_m}) and ceiling_m ({spec.ceiling_m}),"
+            f" got {spec.operating_m}"
+        )
+        raise InputError(source, "altitude.operating_m", problem)
+    return AltitudeBand(spec.operating_m, spec.layer_spacing_m, spec.floor_m, spec.ceiling_m)

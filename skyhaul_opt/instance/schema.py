@@ -1,0 +1,182 @@
+"""The instance file format (layer 2): pydantic models, strict, unknown keys forbidden.
+
+This module is the single definition of the format. ``skyhaul schema`` prints the JSON Schema
+generated from :class:`InstanceFile`, and ``docs/instance.schema.json`` is that output.
+Checks that need more than one field (duplicate ids, positions, offsets against radio counts)
+happen when the typed instance is built, in :mod:`skyhaul_opt.instance.build`.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+import pydantic
+
+from skyhaul_opt.validation import show_value
+
+_STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+
+ID_PATTERN = r"^[A-Za-z0-9_-]+$"
+
+
+def _radio_count(value: Any) -> Any:
+    if value == "unlimited":
+        return value
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ValueError(f'must be a positive integer or "unlimited", got {show_value(value)}')
+    if value < 1:
+        raise ValueError(f"must be >= 1, got {value}")
+    return value
+
+
+RadioCount = Annotated[
+    int | Literal["unlimited"],
+    pydantic.PlainValidator(_radio_count),
+    pydantic.WithJsonSchema(
+        {
+            "anyOf": [{"type": "integer", "minimum": 1}, {"const": "unlimited"}],
+            "description": 'number of horizontal radios, or "unlimited"',
+        }
+    ),
+]
+
+PROFILE_REFERENCE_SCHEMA = {
+    "description": (
+        "the radio profile: a bundled profile's name, {'file': path relative to this file}, "
+        "or inline coefficients with threshold and cap"
+    ),
+    "anyOf": [
+        {"type": "string", "description": "name of a bundled profile, e.g. wap60g-paper"},
+        {
+            "type": "object",
+            "properties": {"file": {"type": "string"}},
+            "required": ["file"],
+            "additionalProperties": False,
+        },
+        {"$ref": "#/$defs/ProfileSpec"},
+    ],
+}
+
+
+class Origin(pydantic.BaseModel):
+    """Geodetic position of the ground-station UAV's take-off point."""
+
+    model_config = _STRICT
+    lat: float = pydantic.Field(ge=-90, le=90, description="latitude, degrees (WGS84)")
+    lon: float = pydantic.Field(ge=-180, le=180, description="longitude, degrees (WGS84)")
+    amsl_m: float = pydantic.Field(default=0.0, description="take-off altitude above sea level")
+
+
+class GroundStationSpec(pydantic.BaseModel):
+    """The ground-station (GS) UAV at the origin; its down-facing radio is not modelled."""
+
+    model_config = _STRICT
+    radios: RadioCount
+    offsets_deg: list[float] | None = pydantic.Field(
+        default=None,
+        description="mounting offsets of the radios, degrees; default equally spaced",
+    )
+
+
+class RelaySpec(pydantic.BaseModel):
+    """The relay UAVs: all alike."""
+
+    model_config = _STRICT
+    radios: int = pydantic.Field(ge=1, description="number of horizontal radios")
+    offsets_deg: list[float] | None = pydantic.Field(
+        default=None,
+        description="mounting offsets of the radios, degrees; default equally spaced",
+    )
+    max_fleet: int | None = pydantic.Field(
+        default=None, ge=0, description="largest number of relays available; default unbounded"
+    )
+
+
+class ApplicationSpec(pydantic.BaseModel):
+    """An application UAV: a fixed position, a demand and a traffic direction."""
+
+    model_config = _STRICT
+    id: str = pydantic.Field(pattern=ID_PATTERN, description="unique id: letters, digits, _ -")
+    x: float | None = pydantic.Field(default=None, description="metres east of the GS")
+    y: float | None = pydantic.Field(default=None, description="metres north of the GS")
+    r: float | None = pydantic.Field(default=None, gt=0, description="distance from the GS, m")
+    theta_deg: float | None = pydantic.Field(
+        default=None, description="bearing from the GS, degrees counter-clockwise from east"
+    )
+    demand_mbps: float = pydantic.Field(gt=0, description="traffic of each session, Mbps")
+    direction: Literal["upstream", "downstream", "both"] = pydantic.Field(
+        default="upstream",
+        description="upstream (app to GS), downstream, or both (two separate sessions)",
+    )
+
+    @pydantic.model_validator(mode="after")
+    def _one_position(self) -> ApplicationSpec:
+        cartesian = (self.x is not None, self.y is not None)
+        polar = (self.r is not None, self.theta_deg is not None)
+        if any(cartesian) and any(polar):
+            raise ValueError("give the position as x and y, or as r and theta_deg, not both")
+        if not (all(cartesian) or all(polar)):
+            raise ValueError("give the position as x and y, or as r and theta_deg")
+        return self
+
+
+class AltitudeSpec(pydantic.BaseModel):
+    """Altitudes in metres above the GS take-off point."""
+
+    model_config = _STRICT
+    operating_m: float = pydantic.Field(default=60.0, gt=0, description="operating altitude")
+    layer_spacing_m: float = pydantic.Field(
+        default=10.0, gt=0, description="vertical spacing of migration layers"
+    )
+    floor_m: float = pydantic.Field(default=20.0, ge=0, description="lowest allowed altitude")
+    ceiling_m: float = pydantic.Field(
+        default=120.0, gt=0, description="highest allowed altitude (EASA/FAA: 120 m)"
+    )
+
+
+class FlightSpec(pydantic.BaseModel):
+    """Flight parameters used by migration plans."""
+
+    model_config = _STRICT
+    horizontal_speed_mps: float = pydantic.Field(default=5.0, gt=0)
+    climb_rate_mps: float = pydantic.Field(default=2.0, gt=0)
+    safety_distance_m: float = pydantic.Field(
+        default=10.0, gt=0, description="minimum separation between UAVs"
+    )
+
+
+class InstanceFile(pydantic.BaseModel):
+    """A skyhaul_opt instance file."""
+
+    model_config = pydantic.ConfigDict(
+        extra="forbid",
+        strict=True,
+        allow_inf_nan=False,
+        populate_by_name=True,
+        title="skyhaul_opt instance",
+    )
+    schema_ref: str | None = pydantic.Field(
+        default=None, alias="$schema", description="optional JSON Schema reference"
+    )
+    name: str = pydantic.Field(min_length=1)
+    description: str = ""
+    origin: Origin | None = None
+    radio_profile: Annotated[Any, pydantic.WithJsonSchema(PROFILE_REFERENCE_SCHEMA)]
+    ground_station: GroundStationSpec
+    relays: RelaySpec
+    applications: list[ApplicationSpec] = pydantic.Field(min_length=1)
+    altitude: AltitudeSpec = pydantic.Field(default_factory=AltitudeSpec)
+    flight: FlightSpec = pydantic.Field(default_factory=FlightSpec)
+
+
+def instance_json_schema() -> dict[str, Any]:
+    """The JSON Schema of instance files, generated from :class:`InstanceFile`."""
+    from skyhaul_opt.capacity.profile_file import ProfileSpec
+
+    schema = InstanceFile.model_json_schema(by_alias=True)
+    definitions = schema.setdefault("$defs", {})
+    profile_schema = ProfileSpec.model_json_schema(ref_template="#/$defs/{model}")
+    definitions.update(profile_schema.pop("$defs", {}))
+    definitions["ProfileSpec"] = profile_schema
+    schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    return schema
