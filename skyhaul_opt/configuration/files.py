@@ -1,0 +1,187 @@
+"""Solution files: JSON format, reading (three layers) and atomic writing.
+
+Format::
+
+    {"format": "skyhaul-solution", "version": 1, "instance": "exp1-near",
+     "method": "min-drone", "target_lambda": 0.0, "parameters": {...},
+     "configuration": {
+        "ground_station": {"id": "GS", "x": 0, "y": 0, "yaw_deg": 84.0},
+        "relays": [{"id": "R1", "x": 10.0, "y": 160.0, "yaw_deg": 90.0}],
+        "applications": [{"id": "APP1", "x": 0.0, "y": 360.0, "yaw_deg": 270.0}],
+        "routes": {"APP1": ["APP1", "R1", "GS"]},
+        "flows": {"APP2": [{"path": ["APP2", "GS"], "fraction": 0.5}, ...]}},
+     "metrics": {...}, "statistics": {...}}
+
+``routes`` holds non-splittable sessions, ``flows`` split ones; a session is in one of them.
+Only ``configuration`` is required, so a hand-written configuration is a valid file. Yaws are
+written with :func:`~skyhaul_opt.geometry.degrees_exact`, so that a configuration survives a
+write and a read bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+from typing import Any, Literal
+
+import pydantic
+
+from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare, Solution
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
+from skyhaul_opt.geometry import degrees_exact
+from skyhaul_opt.instance.model import GS_ID
+from skyhaul_opt.instance.schema import ID_PATTERN
+from skyhaul_opt.validation import validate
+
+_STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+
+
+class PoseSpec(pydantic.BaseModel):
+    """A UAV's position (m) and yaw (degrees, counter-clockwise from east)."""
+
+    model_config = _STRICT
+    id: str = pydantic.Field(pattern=ID_PATTERN)
+    x: float
+    y: float
+    yaw_deg: float = 0.0
+
+
+class FlowPathSpec(pydantic.BaseModel):
+    """One path of a split session."""
+
+    model_config = _STRICT
+    path: list[str] = pydantic.Field(min_length=2)
+    fraction: float = pydantic.Field(gt=0, le=1)
+
+
+class ConfigurationSpec(pydantic.BaseModel):
+    """Positions, yaws and routes."""
+
+    model_config = _STRICT
+    ground_station: PoseSpec
+    relays: list[PoseSpec] = pydantic.Field(default_factory=list)
+    applications: list[PoseSpec]
+    routes: dict[str, list[str]] = pydantic.Field(default_factory=dict)
+    flows: dict[str, list[FlowPathSpec]] = pydantic.Field(default_factory=dict)
+
+
+class SolutionFile(pydantic.BaseModel):
+    """A skyhaul_opt solution file."""
+
+    model_config = pydantic.ConfigDict(
+        extra="forbid", strict=True, allow_inf_nan=False, title="skyhaul_opt solution"
+    )
+    format: Literal["skyhaul-solution"] = "skyhaul-solution"
+    version: Literal[1] = 1
+    instance: str = ""
+    method: str = "manual"
+    target_lambda: float = pydantic.Field(default=1.0, ge=0, le=1)
+    parameters: dict[str, Any] = pydantic.Field(default_factory=dict)
+    configuration: ConfigurationSpec
+    metrics: dict[str, Any] = pydantic.Field(default_factory=dict)
+    statistics: dict[str, Any] = pydantic.Field(default_factory=dict)
+
+
+def _pose(spec: PoseSpec) -> NodePose:
+    return NodePose(spec.id, spec.x, spec.y, math.radians(spec.yaw_deg))
+
+
+def _pose_document(pose: NodePose) -> dict[str, Any]:
+    return {"id": pose.id, "x": pose.x, "y": pose.y, "yaw_deg": degrees_exact(pose.yaw)}
+
+
+def configuration_from_spec(spec: ConfigurationSpec, source: str) -> Configuration:
+    """Build a configuration from its validated file model (ids must be unique)."""
+    if spec.ground_station.id != GS_ID:
+        problem = f'must be "{GS_ID}", got "{spec.ground_station.id}"'
+        raise InputError(source, "configuration.ground_station.id", problem)
+    seen = {GS_ID: "configuration.ground_station"}
+    for group in ("relays", "applications"):
+        for index, pose in enumerate(getattr(spec, group)):
+            where = f"configuration.{group}[{index}]"
+            if pose.id in seen:
+                raise InputError(
+                    source, f"{where}.id", f'duplicate id "{pose.id}" ({seen[pose.id]})'
+                )
+            seen[pose.id] = where
+    for session in spec.routes.keys() & spec.flows.keys():
+        problem = "a session is either in routes or in flows, not both"
+        raise InputError(source, f"configuration.flows.{session}", problem)
+    routes: dict[str, tuple[PathShare, ...]] = {
+        sid: (PathShare(tuple(path), 1.0),) for sid, path in spec.routes.items()
+    }
+    for sid, shares in spec.flows.items():
+        routes[sid] = tuple(PathShare(tuple(s.path), s.fraction) for s in shares)
+    return Configuration(
+        ground_station=_pose(spec.ground_station),
+        relays=tuple(_pose(p) for p in spec.relays),
+        applications=tuple(_pose(p) for p in spec.applications),
+        routes=routes,
+    )
+
+
+def configuration_document(configuration: Configuration) -> dict[str, Any]:
+    """The JSON document of a configuration."""
+    routes: dict[str, list[str]] = {}
+    flows: dict[str, list[dict[str, Any]]] = {}
+    for sid, shares in configuration.routes.items():
+        if len(shares) == 1 and shares[0].fraction == 1.0:
+            routes[sid] = list(shares[0].path)
+        else:
+            flows[sid] = [{"path": list(s.path), "fraction": s.fraction} for s in shares]
+    document: dict[str, Any] = {
+        "ground_station": _pose_document(configuration.ground_station),
+        "relays": [_pose_document(p) for p in configuration.relays],
+        "applications": [_pose_document(p) for p in configuration.applications],
+        "routes": routes,
+    }
+    if flows:
+        document["flows"] = flows
+    return document
+
+
+def solution_document(solution: Solution) -> dict[str, Any]:
+    """The JSON document of a solution file."""
+    return {
+        "format": "skyhaul-solution",
+        "version": 1,
+        "instance": solution.instance,
+        "method": solution.method,
+        "target_lambda": solution.target_lambda,
+        "parameters": solution.parameters,
+        "configuration": configuration_document(solution.configuration),
+        "metrics": solution.metrics,
+        "statistics": solution.statistics,
+    }
+
+
+def solution_from_document(raw: Any, source: str = "<document>") -> Solution:
+    """Validate a parsed solution document."""
+    spec = validate(SolutionFile, raw, source)
+    return Solution(
+        instance=spec.instance,
+        configuration=configuration_from_spec(spec.configuration, source),
+        method=spec.method,
+        target_lambda=spec.target_lambda,
+        parameters=spec.parameters,
+        metrics=spec.metrics,
+        statistics=spec.statistics,
+    )
+
+
+def read_solution(path: str | os.PathLike[str]) -> Solution:
+    """Read and validate a solution (or bare configuration) file.
+
+    Raises
+    ------
+    InputError
+        With a one-line message naming the file, the field path and the problem.
+    """
+    return solution_from_document(read_json(path), source=Path(path).name)
+
+
+def write_solution(solution: Solution, path: str | os.PathLike[str]) -> None:
+    """Write a solution file atomically."""
+    atomic_write_text(path, dumps_json(solution_document(solution)))
