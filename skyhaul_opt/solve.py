@@ -1,0 +1,93 @@
+"""Run a solver and pass its configuration through the verifier before anything is reported.
+
+This is the only way the command line (and the benchmarks) obtain solutions: no
+configuration leaves this module unverified.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+from skyhaul_opt.configuration.model import Solution
+from skyhaul_opt.errors import InputError, NoSolutionError
+from skyhaul_opt.instance.feasibility import check_sessions_feasible
+from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.methods import METHODS, get_method
+from skyhaul_opt.verifier import VerificationReport, verify
+
+
+def json_safe(value: Any) -> Any:
+    """Replace non-finite floats by ``None`` so that a document is valid JSON."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [json_safe(v) for v in value]
+    return value
+
+
+def solve(
+    instance: Instance,
+    method: str,
+    target_lambda: float | None = None,
+    options: dict[str, Any] | None = None,
+) -> tuple[Solution, VerificationReport]:
+    """Solve an instance with a registered method and verify the result.
+
+    Parameters
+    ----------
+    instance
+        The instance.
+    method
+        A name from :data:`skyhaul_opt.methods.METHODS`.
+    target_lambda
+        The satisfaction the configuration must reach; ``None`` takes the method's default
+        (1 for minimum-relay methods, 0 for fixed-budget ones).
+    options
+        Method options, passed to the solver as keyword arguments.
+
+    Returns
+    -------
+    solution : Solution
+        The verified solution, with metrics from the verifier and the solver's statistics.
+    report : VerificationReport
+        The verifier's full report.
+
+    Raises
+    ------
+    InfeasibleInstanceError
+        When a session is infeasible whatever the configuration (checked before solving).
+    NoSolutionError
+        When the verifier rejects what the solver returned.
+    """
+    if method not in METHODS:
+        known = ", ".join(sorted(METHODS))
+        raise InputError("<argument>", "--method", f'unknown method "{method}" (known: {known})')
+    entry = get_method(method)
+    target = entry.default_target if target_lambda is None else target_lambda
+    if not 0.0 <= target <= 1.0:
+        raise InputError("<argument>", "--target-lambda", f"must lie in [0, 1], got {target}")
+    check_sessions_feasible(instance)
+    start = time.perf_counter()
+    output = entry.run(instance, **(options or {}))
+    elapsed = time.perf_counter() - start
+    report = verify(instance, output.configuration, target=target)
+    if not report.feasible:
+        reasons = "; ".join(report.reasons)
+        raise NoSolutionError(
+            f"{instance.source}: {method}: the verifier rejects the configuration: {reasons}"
+        )
+    statistics = {"solve_seconds": elapsed, **output.statistics}
+    solution = Solution(
+        instance=instance.name,
+        configuration=output.configuration,
+        method=method,
+        target_lambda=target,
+        parameters=json_safe(output.parameters),
+        metrics=json_safe(report.metrics()),
+        statistics=json_safe(statistics),
+    )
+    return solution, report
