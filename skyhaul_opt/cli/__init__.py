@@ -1,0 +1,58 @@
+"""The ``skyhaul`` command line.
+
+Exit codes: 0 success; 1 ``verify`` found the configuration infeasible; 2 bad input (a file,
+a field or an argument; one line on stderr, never a traceback); 3 infeasible instance or no
+configuration the verifier accepts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from skyhaul_opt import __version__
+from skyhaul_opt.cli import capacity, plot, schema, solve, verify
+from skyhaul_opt.errors import SkyhaulError
+
+COMMANDS = (solve, verify, plot, schema, capacity)
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose usage errors are one line, like every other error."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The parser of ``skyhaul`` and its subcommands."""
+    parser = _Parser(
+        prog="skyhaul",
+        description="Plan an airborne 60 GHz UAV backhaul: solve, verify, plot.",
+    )
+    parser.add_argument("--version", action="version", version=f"skyhaul_opt {__version__}")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for command in COMMANDS:
+        command.register(commands)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``skyhaul`` with ``argv`` (default: the process arguments); return the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.run(args))
+    except SkyhaulError as exc:
+        print(f"{exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,61 @@
+"""``skyhaul solve``: solve an instance file, verify, print a summary, write the solution."""
+
+from __future__ import annotations
+
+import argparse
+
+from skyhaul_opt.configuration.files import write_solution
+from skyhaul_opt.instance import read_instance
+from skyhaul_opt.methods import DEFAULT_METHOD, METHODS
+from skyhaul_opt.solve import solve
+from skyhaul_opt.verifier.render import sessions_table
+
+
+def register(commands: argparse._SubParsersAction) -> None:
+    """Add the ``solve`` subcommand."""
+    methods = "\n".join(f"  {m.name:<12} {m.summary}" for m in METHODS.values())
+    parser = commands.add_parser(
+        "solve",
+        help="solve an instance file",
+        description=f"Solve an instance and verify the result.\n\nmethods:\n{methods}",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("instance", help="instance file (JSON)")
+    parser.add_argument(
+        "--method", default=DEFAULT_METHOD, choices=sorted(METHODS), help="the solver"
+    )
+    parser.add_argument("-o", "--output", help="write the solution file here (atomically)")
+    parser.add_argument(
+        "--target-lambda",
+        type=float,
+        default=None,
+        help="satisfaction the configuration must reach (default: 1 for minimum-relay"
+        " methods, 0 for fixed-budget ones such as min-drone)",
+    )
+    parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    parser.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Solve, print the summary, write the solution."""
+    instance = read_instance(args.instance)
+    solution, report = solve(instance, args.method, target_lambda=args.target_lambda)
+    if args.output:
+        write_solution(solution, args.output)
+    if not args.quiet:
+        sessions = len(instance.sessions)
+        print(
+            f"instance  {instance.name} ({len(instance.applications)} applications, "
+            f"{sessions} sessions)"
+        )
+        print(f"method    {solution.method}")
+        print(f"relays    {report.relay_count}")
+        print(f"lambda    {report.lam:.4f} (target {solution.target_lambda:g})")
+        if report.traffic_satisfaction is not None:
+            print(f"traffic   {report.traffic_satisfaction:.1%} of demand (max-min fair)")
+        print(f"time      {solution.statistics['solve_seconds']:.3f} s")
+        print()
+        print(sessions_table(report))
+        if args.output:
+            print(f"\nsolution written to {args.output}")
+    return 0
