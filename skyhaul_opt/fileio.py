@@ -101,7 +101,8 @@ def read_json(path: str | os.PathLike[str]) -> Any:
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise InputError(source, "", f"not UTF-8 text (byte {exc.start})") from None
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise InputError(source, "", f"not UTF-8 text (line {line})") from None
     return parse_json_text(text, source)
 
 

@@ -18,6 +18,9 @@ from skyhaul_opt.errors import InputError
 
 Model = TypeVar("Model", bound=pydantic.BaseModel)
 
+# Ids name vehicles and files (mission files are written per vehicle), so they are restricted.
+ID_PATTERN = r"^[A-Za-z0-9_-]+$"
+
 _TYPE_NAMES = {
     "float_type": "a number",
     "int_type": "an integer",
@@ -63,6 +66,13 @@ def show_value(value: Any) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
 
 
+def show_number(value: Any) -> str:
+    """A bound or limit as a person writes it: ``0`` rather than ``0.0``."""
+    if isinstance(value, float) and value.is_integer() and abs(value) < 1e15:
+        return str(int(value))
+    return show_value(value)
+
+
 def field_path(location: Sequence[int | str]) -> str:
     """Render a pydantic location tuple as ``a.b[2].c``."""
     text = ""
@@ -88,7 +98,7 @@ def describe_error(error: dict[str, Any]) -> str:
     }
     if kind in bounds:
         symbol, key = bounds[kind]
-        return f"must be {symbol}{context[key]}, {got}"
+        return f"must be {symbol}{show_number(context[key])}, {got}"
     if kind == "finite_number":
         return f"must be a finite number, {got}"
     if kind == "missing":
@@ -96,9 +106,16 @@ def describe_error(error: dict[str, Any]) -> str:
     if kind == "extra_forbidden":
         return "unknown key"
     if kind in _TYPE_NAMES:
+        if value is None or isinstance(value, dict | list):
+            return f"must be {_TYPE_NAMES[kind]}, got {json_type_name(value)}"
         return f"must be {_TYPE_NAMES[kind]}, got {json_type_name(value)} {show_value(value)}"
     if kind == "literal_error":
-        return f"must be one of {context.get('expected')}, {got}"
+        expected = str(context.get("expected", "")).replace("'", '"')
+        return f"must be one of {expected}, {got}"
+    if kind == "string_pattern_mismatch":
+        if context.get("pattern") == ID_PATTERN:
+            return f"may only use letters, digits, _ and -, {got}"
+        return f"must match the pattern {context.get('pattern')}, {got}"
     if kind == "too_short":
         return f"must have at least {context.get('min_length')} item(s), got {len(value)}"
     if kind == "too_long":
@@ -108,13 +125,48 @@ def describe_error(error: dict[str, Any]) -> str:
     return str(error["msg"])
 
 
+def _allowed_keys(model: type[pydantic.BaseModel], location: Sequence[int | str]) -> list[str]:
+    """Field names of the (sub)model that an unknown key at ``location`` was found in."""
+    current: Any = model
+    for part in location[:-1]:
+        if isinstance(part, int):
+            continue
+        if not (isinstance(current, type) and issubclass(current, pydantic.BaseModel)):
+            return []
+        info = current.model_fields.get(part)
+        if info is None:
+            return []
+        current = _model_in(info.annotation)
+    if isinstance(current, type) and issubclass(current, pydantic.BaseModel):
+        return [info.alias or name for name, info in current.model_fields.items()]
+    return []
+
+
+def _model_in(annotation: Any) -> Any:
+    """The pydantic model inside ``Model``, ``Model | None`` or ``list[Model]``, if any."""
+    if isinstance(annotation, type) and issubclass(annotation, pydantic.BaseModel):
+        return annotation
+    for argument in getattr(annotation, "__args__", ()):
+        found = _model_in(argument)
+        if found is not None:
+            return found
+    return None
+
+
 def to_input_error(
-    source: str, exc: pydantic.ValidationError, prefix: Sequence[int | str] = ()
+    source: str,
+    exc: pydantic.ValidationError,
+    prefix: Sequence[int | str] = (),
+    model: type[pydantic.BaseModel] | None = None,
 ) -> InputError:
     """Convert a validation error into one :class:`InputError` (the first problem)."""
     errors = exc.errors(include_url=False)
     first = errors[0]
     problem = describe_error(first)
+    if first["type"] == "extra_forbidden" and model is not None:
+        allowed = _allowed_keys(model, first["loc"])
+        if allowed:
+            problem += f" (allowed: {', '.join(allowed)})"
     if len(errors) > 1:
         problem += f" (and {len(errors) - 1} more problem(s))"
     return InputError(source, field_path((*prefix, *first["loc"])), problem)
@@ -150,4 +202,4 @@ def validate(model: type[Model], raw: Any, source: str, prefix: Sequence[int | s
     try:
         return model.model_validate(raw)
     except pydantic.ValidationError as exc:
-        raise to_input_error(source, exc, prefix) from None
+        raise to_input_error(source, exc, prefix, model) from None

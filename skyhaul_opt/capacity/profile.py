@@ -66,16 +66,17 @@ class RadioProfile:
         threshold.
         """
         found: list[tuple[str, str]] = []
+        keys = {"threshold": "threshold_mbps", "cap": "cap_mbps"}
         for key in ("a", "b", "c", "d", "e", "f", "threshold", "cap"):
             if not math.isfinite(getattr(self, key)):
-                found.append((key, f"must be finite, got {getattr(self, key)}"))
+                found.append((keys.get(key, key), f"must be finite, got {getattr(self, key)}"))
         if found:
             return found
         if self.threshold <= 0:
-            found.append(("threshold_mbps", f"must be > 0, got {self.threshold}"))
+            found.append(("threshold_mbps", f"must be > 0, got {self.threshold:g}"))
         if self.cap <= self.threshold:
             found.append(
-                ("cap_mbps", f"must be above threshold_mbps ({self.threshold}), got {self.cap}")
+                ("cap_mbps", f"must be above threshold_mbps ({self.threshold:g}), got {self.cap:g}")
             )
         if not (self.a < 0 or (self.a == 0 and self.d < 0)):
             found.append(

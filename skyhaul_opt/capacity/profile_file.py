@@ -150,9 +150,10 @@ def load_bundled_profile(name: str, source: str = "<argument>", path: str = "") 
     InputError
         When no bundled profile has that name; the message lists the known ones.
     """
-    for directory in bundled_profile_dirs():
-        candidate = directory / f"{name}.json"
-        if candidate.is_file():
-            return read_profile(candidate)
+    if name in bundled_profile_names():
+        for directory in bundled_profile_dirs():
+            candidate = directory / f"{name}.json"
+            if candidate.is_file():
+                return read_profile(candidate)
     known = ", ".join(bundled_profile_names()) or "none installed"
     raise InputError(source, path, f'unknown radio profile "{name}" (known: {known})')

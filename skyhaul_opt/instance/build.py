@@ -162,7 +162,7 @@ def _layout(radios: int | str, offsets_deg: list[float] | None, source: str, pat
     for i, first in enumerate(offsets):
         for j in range(i):
             if abs(float(wrap_angle(first - offsets[j]))) < 1e-9:
-                problem = f"radios {j} and {i} point the same way ({offsets_deg[i]} deg)"
+                problem = f"radios {j} and {i} point the same way ({offsets_deg[i]:g} deg)"
                 raise InputError(source, f"{path}.offsets_deg[{i}]", problem)
     return RadioLayout(offsets)
 
@@ -217,12 +217,12 @@ def _check_applications(
 
 def _altitude(spec: AltitudeSpec, source: str) -> AltitudeBand:
     if spec.floor_m >= spec.ceiling_m:
-        problem = f"must be below ceiling_m ({spec.ceiling_m}), got {spec.floor_m}"
+        problem = f"must be below ceiling_m ({spec.ceiling_m:g}), got {spec.floor_m:g}"
         raise InputError(source, "altitude.floor_m", problem)
     if not spec.floor_m <= spec.operating_m <= spec.ceiling_m:
         problem = (
-            f"must lie between floor_m ({spec.floor_m}) and ceiling_m ({spec.ceiling_m}),"
-            f" got {spec.operating_m}"
+            f"must lie between floor_m ({spec.floor_m:g}) and ceiling_m ({spec.ceiling_m:g}),"
+            f" got {spec.operating_m:g}"
         )
         raise InputError(source, "altitude.operating_m", problem)
     return AltitudeBand(spec.operating_m, spec.layer_spacing_m, spec.floor_m, spec.ceiling_m)

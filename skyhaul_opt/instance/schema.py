@@ -12,11 +12,12 @@ from typing import Annotated, Any, Literal
 
 import pydantic
 
-from skyhaul_opt.validation import show_value
+from skyhaul_opt.capacity.profile_file import ProfileSpec
+from skyhaul_opt.validation import ID_PATTERN, show_value
 
 _STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
 
-ID_PATTERN = r"^[A-Za-z0-9_-]+$"
+MAX_RADIOS = 64
 
 
 def _radio_count(value: Any) -> Any:
@@ -24,8 +25,8 @@ def _radio_count(value: Any) -> Any:
         return value
     if isinstance(value, bool) or not isinstance(value, int):
         raise ValueError(f'must be a positive integer or "unlimited", got {show_value(value)}')
-    if value < 1:
-        raise ValueError(f"must be >= 1, got {value}")
+    if not 1 <= value <= MAX_RADIOS:
+        raise ValueError(f"must lie between 1 and {MAX_RADIOS}, got {value}")
     return value
 
 
@@ -34,11 +35,32 @@ RadioCount = Annotated[
     pydantic.PlainValidator(_radio_count),
     pydantic.WithJsonSchema(
         {
-            "anyOf": [{"type": "integer", "minimum": 1}, {"const": "unlimited"}],
+            "anyOf": [
+                {"type": "integer", "minimum": 1, "maximum": MAX_RADIOS},
+                {"const": "unlimited"},
+            ],
             "description": 'number of horizontal radios, or "unlimited"',
         }
     ),
 ]
+
+
+def _inlined(schema: dict[str, Any]) -> dict[str, Any]:
+    """A model's JSON Schema with its ``$defs`` substituted in place."""
+    definitions = schema.pop("$defs", {})
+
+    def substitute(node: Any) -> Any:
+        if isinstance(node, dict):
+            reference = node.get("$ref", "")
+            if reference.startswith("#/$defs/"):
+                return substitute(definitions[reference.removeprefix("#/$defs/")])
+            return {k: substitute(v) for k, v in node.items()}
+        if isinstance(node, list):
+            return [substitute(v) for v in node]
+        return node
+
+    return substitute(schema)
+
 
 PROFILE_REFERENCE_SCHEMA = {
     "description": (
@@ -53,7 +75,7 @@ PROFILE_REFERENCE_SCHEMA = {
             "required": ["file"],
             "additionalProperties": False,
         },
-        {"$ref": "#/$defs/ProfileSpec"},
+        _inlined(ProfileSpec.model_json_schema()),
     ],
 }
 
@@ -82,7 +104,7 @@ class RelaySpec(pydantic.BaseModel):
     """The relay UAVs: all alike."""
 
     model_config = _STRICT
-    radios: int = pydantic.Field(ge=1, description="number of horizontal radios")
+    radios: int = pydantic.Field(ge=1, le=MAX_RADIOS, description="number of horizontal radios")
     offsets_deg: list[float] | None = pydantic.Field(
         default=None,
         description="mounting offsets of the radios, degrees; default equally spaced",
@@ -171,12 +193,6 @@ class InstanceFile(pydantic.BaseModel):
 
 def instance_json_schema() -> dict[str, Any]:
     """The JSON Schema of instance files, generated from :class:`InstanceFile`."""
-    from skyhaul_opt.capacity.profile_file import ProfileSpec
-
     schema = InstanceFile.model_json_schema(by_alias=True)
-    definitions = schema.setdefault("$defs", {})
-    profile_schema = ProfileSpec.model_json_schema(ref_template="#/$defs/{model}")
-    definitions.update(profile_schema.pop("$defs", {}))
-    definitions["ProfileSpec"] = profile_schema
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     return schema
