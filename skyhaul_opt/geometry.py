@@ -142,13 +142,24 @@ def symmetry_period(offsets: ArrayLike, tol: float = 1e-9) -> float:
     return TWO_PI
 
 
+def on_degree_grid(radians: float) -> float:
+    """The radian value of the nearest whole-float degree value.
+
+    Files store angles in degrees and the code works in radians, but not every radian float
+    is ``math.radians`` of some degree float (around 59 rad the degree floats are too sparse).
+    Angles kept in configurations are therefore snapped, by at most an ulp or two, to values
+    that are, so that a write and a read give back the same float. Values already on the grid
+    are returned unchanged.
+    """
+    return math.radians(degrees_exact(radians))
+
+
 def degrees_exact(radians: float) -> float:
     """Degrees that convert back to exactly the same radians.
 
-    ``math.radians(math.degrees(x))`` can differ from ``x`` in the last bit. Files store
-    angles in degrees while the code works in radians, so a lossless round trip needs the
-    float ``d`` nearest ``degrees(x)`` with ``radians(d) == x``; degree floats are denser than
-    radian floats of the same angle, so such a ``d`` lies within a few ulps.
+    ``math.radians(math.degrees(x))`` can differ from ``x`` in the last bit. For an ``x`` on
+    the degree grid (see :func:`on_degree_grid`) this returns the float ``d`` nearest
+    ``degrees(x)`` with ``radians(d) == x``, found within a few ulps.
 
     Parameters
     ----------
@@ -158,7 +169,8 @@ def degrees_exact(radians: float) -> float:
     Returns
     -------
     float
-        An angle in degrees with ``math.radians(result) == radians``.
+        An angle in degrees with ``math.radians(result) == radians`` whenever ``radians`` is on
+        the degree grid; otherwise the nearest degree value.
     """
     guess = math.degrees(radians)
     if not math.isfinite(guess) or math.radians(guess) == radians:
@@ -171,4 +183,4 @@ def degrees_exact(radians: float) -> float:
         above = math.nextafter(above, math.inf)
         if math.radians(above) == radians:
             return above
-    return guess  # unreachable for finite angles of practical size
+    return guess

@@ -12,6 +12,7 @@ from skyhaul_opt.configuration.model import (
     NodePose,
     PathShare,
     Solution,
+    SolverOutput,
     default_ground_station,
 )
 
@@ -20,6 +21,7 @@ __all__ = [
     "NodePose",
     "PathShare",
     "Solution",
+    "SolverOutput",
     "configuration_document",
     "default_ground_station",
     "read_solution",

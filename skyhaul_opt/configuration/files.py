@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import pydantic
 
@@ -32,8 +32,7 @@ from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
 from skyhaul_opt.geometry import degrees_exact
 from skyhaul_opt.instance.model import GS_ID
-from skyhaul_opt.instance.schema import ID_PATTERN
-from skyhaul_opt.validation import validate
+from skyhaul_opt.validation import ID_PATTERN, validate
 
 _STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
 
@@ -63,7 +62,9 @@ class ConfigurationSpec(pydantic.BaseModel):
     ground_station: PoseSpec
     relays: list[PoseSpec] = pydantic.Field(default_factory=list)
     applications: list[PoseSpec]
-    routes: dict[str, list[str]] = pydantic.Field(default_factory=dict)
+    routes: dict[str, Annotated[list[str], pydantic.Field(min_length=2)]] = pydantic.Field(
+        default_factory=dict
+    )
     flows: dict[str, list[FlowPathSpec]] = pydantic.Field(default_factory=dict)
 
 

@@ -17,17 +17,28 @@ from typing import Any
 
 import numpy as np
 
+from skyhaul_opt.geometry import on_degree_grid
 from skyhaul_opt.instance.model import GS_ID
 
 
 @dataclass(frozen=True)
 class NodePose:
-    """Where a UAV is and how it is yawed: metres east/north of the GS, yaw in radians."""
+    """Where a UAV is and how it is yawed: metres east/north of the GS, yaw in radians.
+
+    The yaw is kept on the degree grid (:func:`~skyhaul_opt.geometry.on_degree_grid`), so a
+    configuration survives a write and a read bit for bit.
+    """
 
     id: str
     x: float
     y: float
     yaw: float = 0.0
+
+    def __post_init__(self) -> None:
+        # Snap the yaw (by an ulp at most) to a value that files in degrees represent exactly.
+        object.__setattr__(self, "yaw", on_degree_grid(float(self.yaw)))
+        object.__setattr__(self, "x", float(self.x))
+        object.__setattr__(self, "y", float(self.y))
 
     @property
     def position(self) -> np.ndarray:
