@@ -16,9 +16,9 @@ memberships change only where a neighbour crosses a sector boundary, and ``|alph
 kink where a neighbour crosses a boresight. Between consecutive breakpoints each capacity is a
 concave quadratic in the yaw (for ``b <= 0``, true of every profile fitted to a main lobe), so
 ``max_m sum T_b / C_b`` is convex on the interval where all links exist. That interval is found
-in closed form and the convex function minimized with a bounded Brent search; the global
-maximum is the best interval optimum. Profiles with ``b > 0`` fall back to dense sampling and a
-local refinement.
+in closed form and the convex function minimized by golden-section search, on all intervals at
+once; the global maximum is the best interval optimum. Profiles with ``b > 0`` fall back to
+dense sampling and a local refinement.
 
 References
 ----------
@@ -27,21 +27,20 @@ R. K. Sheshadri et al., "SkyHaul", section "SkyHaul Design", Solve_Orient.
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.optimize import minimize_scalar
 
 from skyhaul_opt.capacity.profile import RadioProfile
 from skyhaul_opt.geometry import sector_boundaries, serving_radio
 from skyhaul_opt.instance.model import RadioLayout
 
 _DEG = 180.0 / math.pi
-YAW_ATOL = 1e-10
+YAW_ATOL = 1e-9
 _FALLBACK_SAMPLES = 64
+_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
 
 @dataclass(frozen=True)
@@ -187,14 +186,22 @@ def solve_orient(
         return _orientation(hood, 0.0)
     period = layout.period
     points = _breakpoints(hood, period)
-    best_yaw, best_lam = 0.0, -1.0
-    for low, high in itertools.pairwise(points):
-        if high - low <= 0:
-            continue
-        yaw, lam = _interval_optimum(hood, low, high)
-        if lam > best_lam * (1 + 1e-12) + 1e-15:
-            best_yaw, best_lam = yaw, lam
-    return _orientation(hood, best_yaw % period)
+    low, high = points[:-1], points[1:]
+    keep = high > low
+    low, high = low[keep], high[keep]
+    if profile.b > 0:
+        candidates = _sampled_candidates(hood, low, high)
+    else:
+        candidates = _convex_candidates(hood, low, high)
+    if candidates.size == 0:
+        return _orientation(hood, 0.0)
+    candidates = np.mod(candidates, period)
+    values = hood.lam(candidates)
+    best = values.max()
+    if best <= 0:
+        return _orientation(hood, 0.0)
+    near = values >= best * (1 - 1e-12)
+    return _orientation(hood, float(candidates[near].min()))
 
 
 def _neighbourhood(position, layout, neighbours, far_alpha, loads, profile) -> _Neighbourhood:
@@ -228,92 +235,175 @@ def _breakpoints(hood: _Neighbourhood, period: float) -> np.ndarray:
     return np.unique(np.concatenate([[0.0, period], points]))
 
 
-def _interval_optimum(hood: _Neighbourhood, low: float, high: float) -> tuple[float, float]:
-    """Best yaw and lambda on ``[low, high]``, between consecutive breakpoints."""
-    middle = 0.5 * (low + high)
-    if hood.profile.b > 0:
-        return _sampled_optimum(hood, low, high)
-    domain = _link_domain(hood, middle, low, high)
-    if domain is None:
-        return middle, 0.0
-    lo, hi = domain
+@dataclass(frozen=True)
+class _Pieces:
+    """The neighbourhood on intervals where radios and the signs of ``alpha`` are fixed.
 
-    def worst_load(y: float) -> float:
-        value = hood.lam(np.array([y]))[0]
-        return 1.0 / value if value > 0 else math.inf
+    There ``u = |alpha|`` (degrees) is linear in the yaw, so capacities are quadratics in the
+    yaw and sector sums a matrix product: much cheaper than re-deriving the radios.
+    """
 
-    candidates = [lo, hi, 0.5 * (lo + hi)]
-    if hi - lo > YAW_ATOL:
-        result = minimize_scalar(
-            worst_load, bounds=(lo, hi), method="bounded", options={"xatol": YAW_ATOL}
+    middle: np.ndarray  # (I,)
+    alpha_mid: np.ndarray  # (I, N)
+    sign: np.ndarray  # (I, N)
+    sectors: np.ndarray  # (I, N, M) one-hot sector membership
+    constant: np.ndarray  # (N,) K_b: the capacity terms that do not depend on the yaw
+    slope: np.ndarray  # (N,) s_b = c D + e
+    hood: _Neighbourhood
+
+    @classmethod
+    def build(cls, hood: _Neighbourhood, low: np.ndarray, high: np.ndarray) -> _Pieces:
+        p = hood.profile
+        middle = 0.5 * (low + high)
+        radio, alpha_mid, _ = hood.links(middle)
+        count = len(hood.layout.offsets_array)
+        sectors = (radio[:, :, None] == np.arange(count)[None, None, :]).astype(float)
+        far = np.abs(hood.far_alpha) * _DEG
+        dist = hood.distances
+        constant = p.f + (p.d + p.a * dist) * dist + p.b * far * far + (p.c * dist + p.e) * far
+        sign = np.where(alpha_mid >= 0, 1.0, -1.0)
+        return cls(middle, alpha_mid, sign, sectors, constant, p.c * dist + p.e, hood)
+
+    def worst_load(self, yaws: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """``max_m sum T_b / C_b`` at ``yaws[j]`` on interval ``rows[j]`` (inf: a link is lost)."""
+        p = self.hood.profile
+        u = self.sign[rows] * (self.alpha_mid[rows] - (yaws - self.middle[rows])[:, None]) * _DEG
+        raw = self.constant + (p.b * u + self.slope) * u
+        alive = raw >= p.threshold
+        ratio = self.hood.loads / np.where(alive, np.minimum(raw, p.cap), 1.0)
+        sums = np.einsum("jn,jnm->jm", np.where(alive, ratio, 0.0), self.sectors[rows])
+        return np.where(alive.all(axis=1), sums.max(axis=1), np.inf)
+
+    def upper_bound(self, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+        """An upper bound of ``min_m lambda_m`` on each interval, from the best capacities."""
+        p = self.hood.profile
+        u_ends = (
+            np.abs(
+                np.stack(
+                    [
+                        self.alpha_mid - (low - self.middle)[:, None],
+                        self.alpha_mid - (high - self.middle)[:, None],
+                    ]
+                )
+            )
+            * _DEG
         )
-        candidates.append(float(result.x))
-    values = hood.lam(np.array(candidates))
-    best = int(np.argmax(values))
-    return candidates[best], float(values[best])
+        u_lo, u_hi = u_ends.min(axis=0), u_ends.max(axis=0)
+        if p.b < 0:
+            u_best = np.clip(-self.slope / (2 * p.b), u_lo, u_hi)
+        else:
+            u_best = np.where(self.slope > 0, u_hi, u_lo)
+        best = p.clip(self.constant + (p.b * u_best + self.slope) * u_best)
+        with np.errstate(divide="ignore"):
+            ratio = np.where(best > 0, self.hood.loads / np.where(best > 0, best, 1.0), np.inf)
+        sums = np.einsum("in,inm->im", np.where(np.isfinite(ratio), ratio, 0.0), self.sectors)
+        worst = np.where(np.isfinite(ratio).all(axis=1), sums.max(axis=1), np.inf)
+        with np.errstate(divide="ignore"):
+            return 1.0 / worst
+
+
+def _golden(pieces: _Pieces, rows: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Golden-section minimization of the worst load on each row's ``[a, b]`` at once."""
+    while rows.size and np.max(b - a) > YAW_ATOL:
+        c = b - _GOLDEN * (b - a)
+        d = a + _GOLDEN * (b - a)
+        values = pieces.worst_load(np.concatenate([c, d]), np.concatenate([rows, rows]))
+        left_better = values[: len(c)] <= values[len(c) :]
+        b = np.where(left_better, d, b)
+        a = np.where(left_better, a, c)
+    return 0.5 * (a + b)
+
+
+def _convex_candidates(hood: _Neighbourhood, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Per interval: the ends of the link domain and the golden-section optimum inside it.
+
+    On each interval ``max_m sum T_b / C_b`` is convex where every link exists, so the search
+    converges to its global minimum. Intervals whose upper bound cannot beat the best value
+    seen at the domain ends are skipped.
+    """
+    lo, hi = _link_domain(hood, low, high)
+    feasible = lo <= hi
+    if not feasible.any():
+        return np.array([])
+    rows = np.flatnonzero(feasible)
+    pieces = _Pieces.build(hood, low[rows], high[rows])
+    lo, hi = lo[rows], hi[rows]
+    local = np.arange(len(rows))
+    ends = np.concatenate([lo, hi, 0.5 * (lo + hi)])
+    with np.errstate(divide="ignore"):
+        seen = 1.0 / pieces.worst_load(ends, np.concatenate([local, local, local]))
+    bound = pieces.upper_bound(lo, hi)
+    search = local[bound > seen.max() * (1 + 1e-12)]
+    optimum = _golden(pieces, search, lo[search], hi[search])
+    return np.concatenate([ends, optimum])
 
 
 def _link_domain(
-    hood: _Neighbourhood, middle: float, low: float, high: float
-) -> tuple[float, float] | None:
-    """Sub-interval of ``[low, high]`` where every link is above the threshold.
+    hood: _Neighbourhood, low: np.ndarray, high: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Sub-interval of each ``[low, high]`` where every link is above the threshold.
 
-    With the radio and the sign of ``alpha`` fixed on the interval, ``u = |alpha|`` (degrees)
+    With the radio and the sign of ``alpha`` fixed on an interval, ``u = |alpha|`` (degrees)
     is linear in the yaw and the capacity is ``K + b u^2 + s u`` with ``s = c D + e``; the
-    threshold condition is a quadratic inequality in ``u``.
+    threshold condition is a quadratic inequality in ``u``, solved once per neighbour.
     """
     p = hood.profile
-    _, alpha_mid, _ = hood.links(np.array([middle]))
-    alpha_mid = alpha_mid[0]
+    middle = 0.5 * (low + high)
+    _, alpha_mid, _ = hood.links(middle)
     far = np.abs(hood.far_alpha) * _DEG
     dist = hood.distances
     constant = p.f + (p.d + p.a * dist) * dist + p.b * far * far + (p.c * dist + p.e) * far
-    slope = p.c * dist + p.e
-    lo, hi = low, high
-    for k in range(len(dist)):
-        u_range = _quadratic_superlevel(p.b, slope[k], constant[k] - p.threshold)
-        if u_range is None:
-            return None
-        u_low, u_high = u_range
-        sign = 1.0 if alpha_mid[k] >= 0 else -1.0
-        # alpha(y) = alpha_mid - (y - middle); u = sign * alpha * DEG
-        anchor = middle + alpha_mid[k]
-        ends = (anchor - sign * u_low / _DEG, anchor - sign * u_high / _DEG)
-        lo, hi = max(lo, min(ends)), min(hi, max(ends))
-        if lo > hi:
-            return None
+    u_low, u_high = _quadratic_superlevel(p.b, p.c * dist + p.e, constant - p.threshold)
+    sign = np.where(alpha_mid >= 0, 1.0, -1.0)
+    # alpha(y) = alpha_mid - (y - middle), so y = middle + alpha_mid - sign * u / DEG
+    anchor = middle[:, None] + alpha_mid
+    with np.errstate(invalid="ignore"):
+        end_a = anchor - sign * u_low[None, :] / _DEG
+        end_b = anchor - sign * u_high[None, :] / _DEG
+    lo = np.maximum(low, np.fmin(end_a, end_b).max(axis=1))
+    hi = np.minimum(high, np.fmax(end_a, end_b).min(axis=1))
+    empty = np.isnan(u_low).any()
+    if empty:
+        return lo, lo - 1.0
     return lo, hi
 
 
-def _quadratic_superlevel(b: float, s: float, k: float) -> tuple[float, float] | None:
-    """``{u >= 0 : b u^2 + s u + k >= 0}`` for ``b <= 0``, as ``(low, high)``."""
+def _quadratic_superlevel(b: float, s: np.ndarray, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``{u >= 0 : b u^2 + s u + k >= 0}`` for ``b <= 0`` as ``(low, high)``; nan if empty."""
+    s = np.asarray(s, dtype=float)
+    k = np.asarray(k, dtype=float)
     if b < 0:
         disc = s * s - 4.0 * b * k
-        if disc < 0:
-            return None
-        root = math.sqrt(disc)
-        u1, u2 = sorted(((-s + root) / (2 * b), (-s - root) / (2 * b)))
-        low, high = max(u1, 0.0), u2
-    elif s < 0:
-        low, high = 0.0, -k / s
-    elif s > 0:
-        low, high = max(-k / s, 0.0), math.inf
+        with np.errstate(invalid="ignore"):
+            root = np.sqrt(disc)
+        u1 = (-s + root) / (2 * b)
+        u2 = (-s - root) / (2 * b)
+        low, high = np.maximum(np.fmin(u1, u2), 0.0), np.fmax(u1, u2)
     else:
-        low, high = (0.0, math.inf) if k >= 0 else (1.0, 0.0)
-    return (low, high) if low <= high else None
+        with np.errstate(divide="ignore", invalid="ignore"):
+            crossing = -k / s
+        low = np.where(s > 0, np.maximum(crossing, 0.0), 0.0)
+        high = np.where(s < 0, crossing, np.inf)
+        flat_bad = (s == 0) & (k < 0)
+        low = np.where(flat_bad, np.nan, low)
+    empty = ~(low <= high)
+    return np.where(empty, np.nan, low), np.where(empty, np.nan, high)
 
 
-def _sampled_optimum(hood: _Neighbourhood, low: float, high: float) -> tuple[float, float]:
-    grid = np.linspace(low, high, _FALLBACK_SAMPLES)
-    values = hood.lam(grid)
-    best = int(np.argmax(values))
-    a, b = grid[max(best - 1, 0)], grid[min(best + 1, len(grid) - 1)]
-    result = minimize_scalar(
-        lambda y: -hood.lam(np.array([y]))[0],
-        bounds=(a, b),
-        method="bounded",
-        options={"xatol": YAW_ATOL},
-    )
-    if -result.fun > values[best]:
-        return float(result.x), float(-result.fun)
-    return float(grid[best]), float(values[best])
+def _sampled_candidates(hood: _Neighbourhood, low: np.ndarray, high: np.ndarray) -> np.ndarray:
+    """Fallback for non-concave profiles (``b > 0``): dense samples, refined around the best."""
+    steps = np.linspace(0.0, 1.0, _FALLBACK_SAMPLES)
+    grid = low[:, None] + (high - low)[:, None] * steps[None, :]
+    values = hood.lam(grid.ravel()).reshape(grid.shape)
+    best = np.argmax(values, axis=1)
+    rows = np.arange(len(low))
+    a = grid[rows, np.maximum(best - 1, 0)]
+    b = grid[rows, np.minimum(best + 1, _FALLBACK_SAMPLES - 1)]
+    while np.max(b - a, initial=0.0) > YAW_ATOL:
+        c = b - _GOLDEN * (b - a)
+        d = a + _GOLDEN * (b - a)
+        values_cd = hood.lam(np.concatenate([c, d]))
+        left_better = values_cd[: len(c)] >= values_cd[len(c) :]
+        b = np.where(left_better, d, b)
+        a = np.where(left_better, a, c)
+    return np.concatenate([grid[rows, best], 0.5 * (a + b)])
