@@ -50,9 +50,13 @@ class FitResult:
         Standard deviation of ``residual / fitted``.
     variance_power
         ``p`` of the variance model ``Var ~ y_hat^p``.
-    rows_used, rows_excluded
-        Samples in the fit, and samples left out (no link, at the cap, or predicted so close
-        to the cap that it truncates their distribution).
+    rows_used
+        Samples in the fit.
+    rows_without_link
+        Samples with zero throughput (no connectivity), left out.
+    rows_censored
+        Samples at the cap, or predicted so close to it that it truncates their
+        distribution, left out.
     iterations
         Re-weighting rounds.
     """
@@ -64,7 +68,8 @@ class FitResult:
     relative_residual_std: float
     variance_power: float
     rows_used: int
-    rows_excluded: int
+    rows_without_link: int
+    rows_censored: int
     iterations: int
 
     def statistics(self) -> dict[str, float | int | str]:
@@ -77,7 +82,8 @@ class FitResult:
             "relative_residual_std": self.relative_residual_std,
             "variance_power": self.variance_power,
             "rows_used": self.rows_used,
-            "rows_excluded": self.rows_excluded,
+            "rows_without_link": self.rows_without_link,
+            "rows_censored": self.rows_censored,
             "iterations": self.iterations,
         }
 
@@ -182,6 +188,7 @@ def fit_profile(
         relative_residual_std=float(np.std(relative)),
         variance_power=power,
         rows_used=used,
-        rows_excluded=len(data) - used,
+        rows_without_link=int(np.sum(data.throughput <= 0)),
+        rows_censored=int(np.sum(data.throughput > 0)) - used,
         iterations=iterations,
     )

@@ -63,7 +63,10 @@ def run_fit(args: argparse.Namespace) -> int:
     result = fit_profile(data, name=name, threshold=args.threshold, cap=args.cap, source=source)
     profile = result.profile
     write_profile(profile, args.output, fit=result.statistics())
-    print(f"fitted {name} to {result.rows_used} samples ({result.rows_excluded} left out)")
+    print(
+        f"fitted {name} to {result.rows_used} samples (left out: {result.rows_without_link}"
+        f" without a link, {result.rows_censored} at or near the cap)"
+    )
     for key in COEFFICIENTS:
         print(f"  {key} = {getattr(profile, key):+.6e}")
     print(f"R^2 {result.r2:.4f} (weighted {result.r2_weighted:.4f})")

@@ -39,7 +39,7 @@ def _draw_radios(ax: Axes, pose: NodePose, layout: RadioLayout, size: float, col
         return
     offsets = layout.offsets_array
     edges = sector_boundaries(offsets)
-    for offset in offsets:
+    for index, offset in enumerate(offsets):
         boresight = pose.yaw + offset
         ax.plot(
             [pose.x, pose.x + size * math.cos(boresight)],
@@ -60,7 +60,7 @@ def _draw_radios(ax: Axes, pose: NodePose, layout: RadioLayout, size: float, col
                     math.degrees(pose.yaw + before),
                     math.degrees(pose.yaw + after),
                     color=colour,
-                    alpha=0.08,
+                    alpha=0.05 if index % 2 else 0.13,
                     lw=0,
                 )
             )
@@ -99,7 +99,7 @@ def plot_network(
     xy = np.array([[n.x, n.y] for n in nodes.values()])
     extent = float(np.ptp(xy, axis=0).max()) if len(xy) > 1 else 100.0
     extent = max(extent, 50.0)
-    size = 0.07 * extent
+    size = 0.1 * extent
 
     # radios and sectors
     _draw_radios(ax, configuration.ground_station, instance.ground_station, size, "black")
@@ -165,11 +165,17 @@ def plot_network(
         )
         for pose in poses:
             ax.annotate(pose.id, (pose.x, pose.y), xytext=(6, 6), textcoords="offset points")
-        handles.insert(0, Line2D([], [], ls="", label=style["label"], **style))
+        handles.insert(
+            0,
+            Line2D(
+                [], [], ls="", marker=style["marker"], color=style["color"], label=style["label"]
+            ),
+        )
 
-    margin = 0.15 * extent
-    ax.set_xlim(xy[:, 0].min() - margin, xy[:, 0].max() + margin)
-    ax.set_ylim(xy[:, 1].min() - margin, xy[:, 1].max() + margin)
+    centre = (xy.min(axis=0) + xy.max(axis=0)) / 2
+    half = 0.5 * extent + 0.15 * extent
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_aspect("equal")
     ax.set_xlabel("east (m)")
     ax.set_ylabel("north (m)")
@@ -177,7 +183,7 @@ def plot_network(
     ax.add_artist(
         AnchoredSizeBar(ax.transData, length, f"{length:g} m", "lower left", frameon=False)
     )
-    ax.legend(handles=handles, loc="upper right", fontsize="small")
+    ax.legend(handles=handles, loc="best", fontsize="small", framealpha=0.8)
     title = instance.name
     if report is not None:
         title += f": {report.relay_count} relays, lambda = {report.lam:.3f}"

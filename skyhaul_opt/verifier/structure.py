@@ -16,6 +16,13 @@ from skyhaul_opt.instance.model import GS_ID, Instance, Session
 from skyhaul_opt.verifier.tolerances import Tolerances
 
 
+def duplicate_ids(configuration: Configuration) -> list[str]:
+    """Ids used by more than one UAV (then positions are ambiguous)."""
+    ids = [configuration.ground_station.id]
+    ids += [n.id for n in (*configuration.relays, *configuration.applications)]
+    return sorted({i for i in ids if ids.count(i) > 1})
+
+
 def placement_problems(
     instance: Instance, configuration: Configuration, tol: Tolerances
 ) -> list[str]:
@@ -26,9 +33,6 @@ def placement_problems(
         problems.append(f'the ground station must have id "{GS_ID}", got "{gs.id}"')
     if math.hypot(gs.x, gs.y) > tol.position_m:
         problems.append(f"the ground station is at ({gs.x:.3f}, {gs.y:.3f}), not the origin")
-    ids = [gs.id] + [n.id for n in (*configuration.relays, *configuration.applications)]
-    duplicates = sorted({i for i in ids if ids.count(i) > 1})
-    problems += [f'id "{i}" is used by more than one UAV' for i in duplicates]
     placed = {a.id: a for a in configuration.applications}
     for app in instance.applications:
         pose = placed.get(app.id)

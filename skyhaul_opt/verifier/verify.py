@@ -26,7 +26,7 @@ from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.verifier.fairness import max_min_fair
 from skyhaul_opt.verifier.links import evaluate_links, group_radios, zero_capacity_reason
 from skyhaul_opt.verifier.report import RadioReport, SessionReport, VerificationReport
-from skyhaul_opt.verifier.structure import placement_problems, route_problems
+from skyhaul_opt.verifier.structure import duplicate_ids, placement_problems, route_problems
 from skyhaul_opt.verifier.tolerances import DEFAULT_TOLERANCES, Tolerances
 
 
@@ -57,8 +57,26 @@ def verify(
     -------
     VerificationReport
         Per-link, per-radio and per-session results, ``lambda``, and every reason the
-        configuration is infeasible.
+        configuration is infeasible. A broken route makes ``lambda`` 0; its reason says why,
+        without a second "below the target" reason.
+
+    Raises
+    ------
+    ValueError
+        When ``target`` is outside ``[0, 1]``.
     """
+    if not 0.0 <= target <= 1.0:
+        raise ValueError(f"target must lie in [0, 1], got {target}")
+    duplicated = duplicate_ids(configuration)
+    if duplicated:
+        # Positions are ambiguous: report the ids and evaluate nothing else.
+        reasons = [f'id "{i}" is used by more than one UAV' for i in duplicated]
+        sessions = _sessions(
+            instance, configuration, [], [], {s.id for s in instance.sessions}, False, tolerances
+        )
+        return VerificationReport(
+            False, 0.0, target, configuration.relay_count, sessions=sessions, reasons=reasons
+        )
     reasons = placement_problems(instance, configuration, tolerances)
     problems, broken = route_problems(instance, configuration, tolerances)
     reasons += problems
@@ -86,7 +104,7 @@ def verify(
             )
     worst = max((r.utilization for r in radios), default=0.0)
     lam = 0.0 if broken else (1.0 if worst <= 0 else min(1.0, 1.0 / worst))
-    if lam < target - tolerances.lambda_abs:
+    if lam < target - tolerances.lambda_abs and not broken:
         reasons.append(f"lambda {lam:.6f} is below the target {target:g}")
 
     sessions = _sessions(instance, configuration, links, radios, broken, fairness, tolerances)
