@@ -1,0 +1,34 @@
+"""Shared fixtures: the bundled profile, the paper instances, and instance documents."""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+
+import pytest
+
+from skyhaul_opt.capacity import load_bundled_profile
+from skyhaul_opt.instance import read_instance
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = ROOT / "instances" / "paper"
+PAPER_NAMES = ("exp1-near", "exp1-far", "exp2", "exp3-before", "exp3-after")
+
+
+@pytest.fixture(scope="session")
+def profile():
+    """The bundled wap60g-paper profile."""
+    return load_bundled_profile("wap60g-paper")
+
+
+@pytest.fixture(scope="session")
+def paper_instances():
+    """The paper's field experiments, by name."""
+    return {name: read_instance(PAPER / f"{name}.json") for name in PAPER_NAMES}
+
+
+@pytest.fixture
+def base_document():
+    """A fresh, valid instance document (exp1-near) to modify in a test."""
+    return copy.deepcopy(json.loads((PAPER / "exp1-near.json").read_text()))
