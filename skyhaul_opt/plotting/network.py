@@ -186,7 +186,8 @@ def plot_network(
     ax.legend(handles=handles, loc="best", fontsize="small", framealpha=0.8)
     title = instance.name
     if report is not None:
-        title += f": {report.relay_count} relays, lambda = {report.lam:.3f}"
+        relays = "relay" if report.relay_count == 1 else "relays"
+        title += f": {report.relay_count} {relays}, lambda = {report.lam:.3f}"
         if not report.feasible:
             title += " (infeasible)"
     ax.set_title(title)
