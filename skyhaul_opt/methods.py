@@ -1,22 +1,20 @@
 """The solvers that ``skyhaul solve --method`` can run.
 
-Each method maps an :class:`~skyhaul_opt.instance.Instance` (and method options) to a
-:class:`~skyhaul_opt.configuration.SolverOutput`. Its *objective* decides which target the
-verifier checks by default: ``min-relays`` methods must reach ``--target-lambda`` (default
-1); ``max-lambda`` methods (a fixed relay budget) only need a valid, connected configuration
-(target 0) unless a target is given.
+Each method maps an :class:`~skyhaul_opt.instance.Instance`, the target ``lambda`` and its
+options to a :class:`~skyhaul_opt.configuration.SolverOutput`. Methods that minimize relays
+are verified at the target (default 1); methods with a fixed relay budget maximize ``lambda``
+and only need a valid, connected configuration (target 0) unless a target is given.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any
 
 from skyhaul_opt.configuration.model import SolverOutput
 from skyhaul_opt.heuristics.min_drone import solve_min_drone
-
-Objective = Literal["min-relays", "max-lambda"]
+from skyhaul_opt.instance.model import Instance
 
 
 @dataclass(frozen=True)
@@ -29,21 +27,41 @@ class Method:
         The ``--method`` name.
     summary
         One line for ``--help``.
-    objective
-        ``"min-relays"`` or ``"max-lambda"``.
     run
-        ``run(instance, **options) -> SolverOutput``.
+        ``run(instance, target_lambda, **options) -> SolverOutput``.
+    fixed_budget
+        Whether the method always works with a fixed relay budget (then it maximizes
+        ``lambda``); methods that take ``budget`` as an option do so only when it is set.
     """
 
     name: str
     summary: str
-    objective: Objective
     run: Callable[..., SolverOutput]
+    fixed_budget: bool = False
 
-    @property
-    def default_target(self) -> float:
+    def maximizes_lambda(self, options: dict[str, Any]) -> bool:
+        """Whether this run maximizes ``lambda`` (a relay budget) instead of minimizing relays."""
+        return self.fixed_budget or options.get("budget") is not None
+
+    def default_target(self, options: dict[str, Any]) -> float:
         """The target lambda the verifier checks when none is given."""
-        return 1.0 if self.objective == "min-relays" else 0.0
+        return 0.0 if self.maximizes_lambda(options) else 1.0
+
+
+def _min_drone(instance: Instance, target_lambda: float) -> SolverOutput:
+    return solve_min_drone(instance)
+
+
+def _milp(instance: Instance, target_lambda: float, **options) -> SolverOutput:
+    from skyhaul_opt.formulations.milp import MilpOptions, solve_milp
+
+    return solve_milp(instance, target_lambda, MilpOptions(**options))
+
+
+def _milp_steiner(instance: Instance, target_lambda: float, **options) -> SolverOutput:
+    from skyhaul_opt.formulations.steiner import solve_milp_steiner
+
+    return solve_milp_steiner(instance, options.get("grid"), options.get("settings"))
 
 
 METHODS: dict[str, Method] = {
@@ -52,8 +70,20 @@ METHODS: dict[str, Method] = {
         Method(
             "min-drone",
             "no relays; the GS yaw that maximizes lambda (the paper's field baseline)",
-            "max-lambda",
-            solve_min_drone,
+            _min_drone,
+            fixed_budget=True,
+        ),
+        Method(
+            "milp",
+            "exact DCR on a grid of sites and yaws (Pyomo/HiGHS); min relays, or max lambda"
+            " with --budget",
+            _milp,
+        ),
+        Method(
+            "milp-steiner",
+            "minimum Steiner points on the MILP grid, connectivity only (a bound)",
+            _milp_steiner,
+            fixed_budget=True,
         ),
     )
 }

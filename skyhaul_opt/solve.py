@@ -67,18 +67,21 @@ def solve(
         known = ", ".join(sorted(METHODS))
         raise InputError("<argument>", "--method", f'unknown method "{method}" (known: {known})')
     entry = get_method(method)
-    target = entry.default_target if target_lambda is None else target_lambda
+    options = options or {}
+    target = entry.default_target(options) if target_lambda is None else target_lambda
     if not 0.0 <= target <= 1.0:
         raise InputError("<argument>", "--target-lambda", f"must lie in [0, 1], got {target}")
     check_sessions_feasible(instance)
     start = time.perf_counter()
-    output = entry.run(instance, **(options or {}))
+    output = entry.run(instance, target, **options)
     elapsed = time.perf_counter() - start
     report = verify(instance, output.configuration, target=target)
     if not report.feasible:
         reasons = "; ".join(report.reasons)
+        note = output.statistics.get("note")
+        note = f"{note}, but " if note else ""
         raise NoSolutionError(
-            f"{instance.source}: {method}: the verifier rejects the configuration: {reasons}"
+            f"{instance.source}: {method}: {note}the verifier rejects the configuration: {reasons}"
         )
     statistics = {"solve_seconds": elapsed, **output.statistics}
     solution = Solution(

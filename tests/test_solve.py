@@ -24,14 +24,14 @@ def test_min_drone_solution_records_method_target_metrics_and_time(paper_instanc
 def test_a_solver_output_the_verifier_rejects_is_never_returned(paper_instances, monkeypatch):
     """A broken configuration from a solver raises NoSolutionError with the reasons."""
 
-    def broken(instance):
+    def broken(instance, target_lambda):
         apps = [NodePose(a.id, a.x, a.y, 0.0) for a in instance.applications]
         config = Configuration.with_paths(
             NodePose("GS", 0, 0, 0), [], apps, {"APP1": ["APP1", "R9", "GS"], "APP2": ["APP2"]}
         )
         return SolverOutput(config)
 
-    fake = methods.Method("broken", "test", "max-lambda", broken)
+    fake = methods.Method("broken", "test", broken, fixed_budget=True)
     monkeypatch.setitem(methods.METHODS, "broken", fake)
     with pytest.raises(NoSolutionError, match="R9, which is not deployed"):
         solve(paper_instances["exp1-near"], "broken")
@@ -50,7 +50,7 @@ def test_infeasible_sessions_stop_before_the_solver(base_document, monkeypatch):
     monkeypatch.setitem(
         methods.METHODS,
         "min-drone",
-        methods.Method("min-drone", "x", "max-lambda", lambda i: pytest.fail("solver ran")),
+        methods.Method("min-drone", "x", lambda i, t: pytest.fail("solver ran"), fixed_budget=True),
     )
     with pytest.raises(InfeasibleInstanceError, match="session APP1"):
         solve(instance, "min-drone")

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 
+from skyhaul_opt.cli.method_options import add_method_arguments, method_options
 from skyhaul_opt.configuration.files import write_solution
+from skyhaul_opt.heuristics.min_drone import solve_min_drone
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.methods import DEFAULT_METHOD, METHODS
 from skyhaul_opt.solve import solve
@@ -13,7 +15,7 @@ from skyhaul_opt.verifier.render import sessions_table
 
 def register(commands: argparse._SubParsersAction) -> None:
     """Add the ``solve`` subcommand."""
-    methods = "\n".join(f"  {m.name:<12} {m.summary}" for m in METHODS.values())
+    methods = "\n".join(f"  {m.name:<13} {m.summary}" for m in METHODS.values())
     parser = commands.add_parser(
         "solve",
         help="solve an instance file",
@@ -29,17 +31,53 @@ def register(commands: argparse._SubParsersAction) -> None:
         "--target-lambda",
         type=float,
         default=None,
-        help="satisfaction the configuration must reach (default: 1 for minimum-relay"
-        " methods, 0 for fixed-budget ones such as min-drone)",
+        help="satisfaction the configuration must reach (default: 1 when minimizing relays,"
+        " 0 for fixed-budget methods such as min-drone or --budget)",
     )
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    add_method_arguments(parser)
     parser.set_defaults(run=run)
+
+
+def _auto_seeds(instance):
+    """Configurations the MILP is seeded with: the built-in heuristics' (cheap) solutions."""
+    return [solve_min_drone(instance).configuration]
+
+
+def _milp_lines(statistics: dict) -> list[str]:
+    status = statistics.get("status")
+    if status == "optimal":
+        line = "optimal (proven)"
+    elif status == "time_limit":
+        gap = statistics.get("gap")
+        line = "time limit, not proven optimal" + (f", gap {gap:.1%}" if gap is not None else "")
+    else:
+        line = str(status)
+    lines = [f"status    {line}"]
+    if statistics.get("bound") is not None:
+        lines.append(f"bound     {statistics['bound']:g}")
+    parts = [
+        f"{name} {statistics[key]:.2f} s"
+        for name, key in (
+            ("tables", "tables_seconds"),
+            ("build", "build_seconds"),
+            ("handoff", "handoff_seconds"),
+            ("solve", "milp_seconds"),
+        )
+        if statistics.get(key) is not None
+    ]
+    if parts:
+        lines.append("split     " + ", ".join(parts))
+    return lines
 
 
 def run(args: argparse.Namespace) -> int:
     """Solve, print the summary, write the solution."""
     instance = read_instance(args.instance)
-    solution, report = solve(instance, args.method, target_lambda=args.target_lambda)
+    options = method_options(args, lambda: _auto_seeds(instance))
+    solution, report = solve(
+        instance, args.method, target_lambda=args.target_lambda, options=options
+    )
     if args.output:
         write_solution(solution, args.output)
     if not args.quiet:
@@ -49,6 +87,8 @@ def run(args: argparse.Namespace) -> int:
             f"{sessions} sessions)"
         )
         print(f"method    {solution.method}")
+        if "status" in solution.statistics:
+            print("\n".join(_milp_lines(solution.statistics)))
         print(f"relays    {report.relay_count}")
         print(f"lambda    {report.lam:.4f} (target {solution.target_lambda:g})")
         if report.traffic_satisfaction is not None:

@@ -1,0 +1,319 @@
+r"""The DCR program as a Pyomo model: the readable formal statement (DESIGN §3).
+
+Symbols (paper, section "SkyHaul Design", program DCR; DESIGN §3):
+
+- ``N``: nodes; ``0`` is the GS UAV, ``K_apps`` the application UAVs, ``P`` candidate sites.
+- ``K``: sessions ``k`` with demand ``T_k``, source and sink (the application and node 0,
+  reversed for a downstream session).
+- ``Y_i``: yaw set of node ``i`` (GS and sites); applications aim at their neighbour.
+- ``E``: links ``{i, j}`` within range; ``G``: yaw combinations ``(i, o, j, p)`` of a link
+  with capacity ``C[i,o,j,p] = Cap(D_ij, alpha_i(o), alpha_j(p))``.
+- ``R``: radios ``(i, o, m)``: radio ``m`` of node ``i`` at yaw ``o``.
+
+Variables:
+
+- ``z[i,o]`` binary: node ``i`` operates at yaw ``o``; ``u[p] = sum_o z[p,o]`` deploys a
+  relay at site ``p``;
+- ``x[k,i,j]`` binary (continuous when splittable): session ``k`` uses arc ``i -> j``
+  (the paper's ``x^k_{ij}``);
+- ``g[i,o,j,p]`` in ``[0, 1]``: time share of link ``{i, j}`` at yaws ``(o, p)`` (the
+  paper's ``gamma_{ij}``; in- and out-directions are one time share because the radios are
+  half-duplex and the capacity is symmetric);
+- budget variant: ``lam`` in ``[0, 1]`` and ``w[k,i,j] = lam * x[k,i,j]`` (McCormick).
+
+Constraints and the paper's equations:
+
+======================  ==========================================================
+``gs_yaw``              ``sum_o z[0,o] = 1`` (the GS operates at one yaw)
+``one_yaw[p]``          ``sum_o z[p,o] <= 1``
+``origination[k]``      ``sum_i x[k,src,i] = 1``          (paper: ``sum_i x^k_{ki} = 1``)
+``termination[k]``      ``sum_i x[k,i,snk] = 1``          (paper: ``sum_i x^k_{i0} = 1``)
+``conservation[k,p]``   ``sum_v x[k,v,p] = sum_u x[k,p,u]`` (paper: third constraint)
+``deployed[k,p]``       ``sum_v x[k,v,p] <= u[p]``  (simple paths through deployed relays)
+``capacity[i,j]``       ``sum_{o,p} C g >= lam sum_k T_k (x[k,i,j] + x[k,j,i])``
+                        (paper: ``gamma C >= sum_k lambda T_k x``, last two constraints)
+``time_sharing[r]``     ``sum of g on radio (i,o,m) <= z[i,o]``
+                        (paper: ``sum gamma s + sum gamma s <= 1``, third-last constraint)
+``mccormick_*``         ``w <= x, w <= lam, w >= lam - 1 + x`` (budget, non-splittable)
+``aim[a]``              an application with two sessions aims at one neighbour
+``separation[p,q]``     ``u[p] + u[q] <= 1`` for sites closer than the safety distance
+``fleet``               ``sum_p u[p] <=`` the fleet size (and the budget)
+======================  ==========================================================
+
+Objective: ``min sum_p u[p]`` at ``lam = target`` (the paper's DCR), or ``max lam`` with at
+most ``budget`` relays.
+
+The model is built from the same :class:`~.tables.Tables` as the matrix model
+(:mod:`.matrix_model`) and has the same variables and constraints;
+``tests/formulations/test_build_paths.py`` checks that both give the same optimum.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from dataclasses import dataclass
+
+import numpy as np
+import pyomo.environ as pyo
+
+from skyhaul_opt.formulations.matrix_model import (
+    ColumnLayout,
+    Variant,
+    fleet_limit,
+    layout_columns,
+    terminals,
+)
+from skyhaul_opt.formulations.tables import GS, SITE, Tables
+
+
+def node_names(tables: Tables) -> list[str]:
+    """Readable node names: ``GS``, the application ids, ``s<index>`` for sites."""
+    names = ["GS"] + [a.id for a in tables.instance.applications]
+    names += [f"s{int(tables.site_of[n])}" for n in range(len(names), len(tables.kind))]
+    return names
+
+
+def yaw_labels(tables: Tables) -> list[int]:
+    """Local index ``o`` of every yaw variable within its node's yaw set."""
+    labels, seen = [], defaultdict(int)
+    for node in tables.yaw_node:
+        labels.append(seen[int(node)])
+        seen[int(node)] += 1
+    return labels
+
+
+@dataclass
+class PyomoDCR:
+    """A Pyomo DCR model and the keys of its variables, in the matrix model's column order."""
+
+    model: pyo.ConcreteModel
+    yaw_keys: list[tuple]
+    arc_keys: list[tuple]
+    combo_keys: list[tuple]
+    columns: ColumnLayout
+
+
+def build_pyomo_model(tables: Tables, variant: Variant, relay_limit: int | None = None) -> PyomoDCR:
+    """The DCR MILP as a Pyomo ``ConcreteModel``.
+
+    Parameters
+    ----------
+    tables
+        Precomputed model data.
+    variant
+        Fixed-``lambda`` or budget, splittable or not.
+    relay_limit
+        Allow at most this many relays (e.g. the relays of a seed).
+
+    Returns
+    -------
+    PyomoDCR
+        The model; its indices are readable tuples, ``z[i,o]``, ``x[k,i,j]``, ``g[i,o,j,p]``,
+        with node names and local yaw indices.
+    """
+    name = node_names(tables)
+    local = yaw_labels(tables)
+    budget = variant.target is None
+    sessions = [s.id for s in tables.sessions]
+    m = pyo.ConcreteModel(name="DCR")
+
+    yaw_key = [(name[n], local[v]) for v, n in enumerate(tables.yaw_node)]
+    arc_key = [
+        (sessions[s], name[t], name[h])
+        for s, t, h in zip(tables.arc_session, tables.arc_tail, tables.arc_head, strict=True)
+    ]
+
+    def end_label(link: int, variable: int, end: int) -> tuple[str, int]:
+        node = tables.link_ends[link, end]
+        return name[node], (local[variable] if variable >= 0 else 0)
+
+    combo_key = [
+        (*end_label(e, yi, 0), *end_label(e, yj, 1))
+        for e, yi, yj in zip(tables.combo_link, tables.combo_yaw_i, tables.combo_yaw_j, strict=True)
+    ]
+    m.Z = pyo.Set(initialize=yaw_key, dimen=2, ordered=True, doc="yaw choices (i, o)")
+    m.A = pyo.Set(initialize=arc_key, dimen=3, ordered=True, doc="arcs (k, i, j)")
+    m.G = pyo.Set(initialize=combo_key, dimen=4, ordered=True, doc="link yaw pairs (i,o,j,p)")
+    m.K = pyo.Set(initialize=sessions, ordered=True, doc="sessions")
+    site_nodes = sorted({int(n) for n in tables.yaw_node if tables.kind[n] == SITE})
+    m.P = pyo.Set(initialize=[name[n] for n in site_nodes], ordered=True, doc="sites")
+
+    m.z = pyo.Var(m.Z, domain=pyo.Binary, doc="node i operates at yaw o")
+    m.x = pyo.Var(
+        m.A,
+        domain=pyo.UnitInterval if variant.splittable else pyo.Binary,
+        doc="session k uses arc i -> j",
+    )
+    m.g = pyo.Var(m.G, bounds=(0, 1), doc="time share of link {i,j} at yaws (o,p)")
+    if budget:
+        m.lam = pyo.Var(bounds=(0, 1), doc="common satisfaction lambda")
+        if not variant.splittable:
+            m.w = pyo.Var(m.A, bounds=(0, 1), doc="lambda * x")
+
+    z_of_site = defaultdict(list)
+    for v, n in enumerate(tables.yaw_node):
+        if tables.kind[n] == SITE:
+            z_of_site[name[n]].append(yaw_key[v])
+    m.u = pyo.Expression(
+        m.P,
+        rule=lambda m, p: sum(m.z[k] for k in z_of_site[p]),
+        doc="a relay is deployed at site p",
+    )
+
+    gs_keys = [yaw_key[v] for v, n in enumerate(tables.yaw_node) if tables.kind[n] == GS]
+    if gs_keys:
+        m.gs_yaw = pyo.Constraint(expr=sum(m.z[k] for k in gs_keys) == 1)
+    m.one_yaw = pyo.Constraint(m.P, rule=lambda m, p: m.u[p] <= 1)
+
+    sources, sinks = terminals(tables)
+    flow = m.lam if (budget and variant.splittable) else 1
+    out_of, into = defaultdict(list), defaultdict(list)
+    for key in arc_key:
+        k, i, j = key
+        out_of[(k, i)].append(key)
+        into[(k, j)].append(key)
+    m.origination = pyo.Constraint(
+        m.K,
+        rule=lambda m, k: (
+            sum(m.x[a] for a in out_of[(k, name[sources[sessions.index(k)]])]) == flow
+        ),
+    )
+    m.termination = pyo.Constraint(
+        m.K,
+        rule=lambda m, k: sum(m.x[a] for a in into[(k, name[sinks[sessions.index(k)]])]) == flow,
+    )
+    transit = sorted({(k, p) for (k, p) in list(out_of) + list(into) if p in z_of_site})
+    m.conservation = pyo.Constraint(
+        transit,
+        rule=lambda m, k, p: (
+            sum(m.x[a] for a in into[(k, p)]) == sum(m.x[a] for a in out_of[(k, p)])
+        ),
+    )
+    entered = sorted({(k, p) for (k, p) in into if p in z_of_site})
+    m.deployed = pyo.Constraint(
+        entered, rule=lambda m, k, p: sum(m.x[a] for a in into[(k, p)]) <= m.u[p]
+    )
+
+    demand = {s.id: s.demand for s in tables.sessions}
+    combos_of = defaultdict(list)
+    for c, e in enumerate(tables.combo_link):
+        combos_of[int(e)].append(c)
+    arcs_of = defaultdict(list)
+    for a, e in enumerate(tables.arc_link):
+        arcs_of[int(e)].append(a)
+    link_key = [(name[i], name[j]) for i, j in tables.link_ends]
+    capacity = tables.combo_capacity
+
+    def capacity_rule(m, i, j):
+        e = link_index[(i, j)]
+        supply = sum(capacity[c] * m.g[combo_key[c]] for c in combos_of[e])
+        if budget and not variant.splittable:
+            load = sum(demand[arc_key[a][0]] * m.w[arc_key[a]] for a in arcs_of[e])
+            return supply >= load
+        if budget:
+            return supply >= sum(demand[arc_key[a][0]] * m.x[arc_key[a]] for a in arcs_of[e])
+        return supply >= variant.target * sum(
+            demand[arc_key[a][0]] * m.x[arc_key[a]] for a in arcs_of[e]
+        )
+
+    link_index = {key: e for e, key in enumerate(link_key)}
+    m.E = pyo.Set(initialize=link_key, dimen=2, ordered=True, doc="links {i, j}")
+    m.capacity = pyo.Constraint(m.E, rule=capacity_rule)
+
+    if budget and not variant.splittable:
+        m.mccormick_x = pyo.Constraint(m.A, rule=lambda m, *a: m.w[a] <= m.x[a])
+        m.mccormick_lam = pyo.Constraint(m.A, rule=lambda m, *a: m.w[a] <= m.lam)
+        m.mccormick_low = pyo.Constraint(m.A, rule=lambda m, *a: m.w[a] >= m.lam - 1 + m.x[a])
+
+    on_radio = defaultdict(list)
+    for c in range(len(combo_key)):
+        on_radio[int(tables.combo_radio_i[c])].append(c)
+        on_radio[int(tables.combo_radio_j[c])].append(c)
+    m.R = pyo.Set(initialize=range(len(tables.radio_node)), doc="radios (i, o, m)")
+
+    def sharing_rule(m, r):
+        used = sum(m.g[combo_key[c]] for c in on_radio[r])
+        yaw = int(tables.radio_yaw[r])
+        return used <= (m.z[yaw_key[yaw]] if yaw >= 0 else 1)
+
+    m.time_sharing = pyo.Constraint(m.R, rule=sharing_rule)
+
+    cols = layout_columns(tables, variant)
+    if cols.v is not None:
+        aims = [(name[a], link_key[e]) for a, e in zip(cols.aim_app, cols.aim_link, strict=True)]
+        m.V = pyo.Set(initialize=[(a, *e) for a, e in aims], dimen=3, ordered=True)
+        m.v = pyo.Var(m.V, domain=pyo.Binary, doc="application a aims along link {i, j}")
+        apps = sorted({a for a, _ in aims})
+        m.aim_once = pyo.Constraint(
+            apps, rule=lambda m, a: sum(m.v[key] for key in m.V if key[0] == a) <= 1
+        )
+        pairs = []
+        for a_key in arc_key:
+            _, i, j = a_key
+            for app in (i, j):
+                key = (app, *((i, j) if (i, j) in link_index else (j, i)))
+                if key in m.V:
+                    pairs.append((a_key, key))
+        m.aim_arc = pyo.Constraint(
+            range(len(pairs)), rule=lambda m, n: m.x[pairs[n][0]] <= m.v[pairs[n][1]]
+        )
+
+    conflicts = [(name[p], name[q]) for p, q in tables.conflicts]
+    m.separation = pyo.Constraint(conflicts, rule=lambda m, p, q: m.u[p] + m.u[q] <= 1)
+    limit = fleet_limit(tables, variant, relay_limit)
+    if limit is not None:
+        m.fleet = pyo.Constraint(expr=sum(m.u[p] for p in m.P) <= limit)
+
+    if budget:
+        m.satisfaction = pyo.Objective(expr=m.lam, sense=pyo.maximize)
+    else:
+        m.relays = pyo.Objective(expr=sum(m.u[p] for p in m.P), sense=pyo.minimize)
+    return PyomoDCR(m, yaw_key, arc_key, combo_key, cols)
+
+
+def pyomo_values(built: PyomoDCR) -> np.ndarray:
+    """The Pyomo solution as a column vector in the matrix model's layout."""
+    model, cols = built.model, built.columns
+    values = np.zeros(cols.count)
+    yaw_key, arc_key, combo_key = built.yaw_keys, built.arc_keys, built.combo_keys
+
+    def value(var) -> float:
+        v = var.value
+        return 0.0 if v is None or (isinstance(v, float) and math.isnan(v)) else float(v)
+
+    for index, key in enumerate(yaw_key):
+        values[cols.z + index] = value(model.z[key])
+    for index, key in enumerate(arc_key):
+        values[cols.x + index] = value(model.x[key])
+    for index, key in enumerate(combo_key):
+        values[cols.g + index] = value(model.g[key])
+    if cols.lam is not None:
+        values[cols.lam] = value(model.lam)
+    if cols.w is not None:
+        for index, key in enumerate(arc_key):
+            values[cols.w + index] = value(model.w[key])
+    if cols.v is not None:
+        for index, key in enumerate(model.V):
+            values[cols.v + index] = value(model.v[key])
+    return values
+
+
+def set_pyomo_values(built: PyomoDCR, values: np.ndarray) -> None:
+    """Load a column vector (a warm start) into the Pyomo variables."""
+    model, cols = built.model, built.columns
+    yaw_key, arc_key, combo_key = built.yaw_keys, built.arc_keys, built.combo_keys
+    for index, key in enumerate(yaw_key):
+        model.z[key].value = round(values[cols.z + index])
+    for index, key in enumerate(arc_key):
+        model.x[key].value = values[cols.x + index]
+    for index, key in enumerate(combo_key):
+        model.g[key].value = values[cols.g + index]
+    if cols.lam is not None:
+        model.lam.value = values[cols.lam]
+    if cols.w is not None:
+        for index, key in enumerate(arc_key):
+            model.w[key].value = values[cols.w + index]
+    if cols.v is not None:
+        for index, key in enumerate(model.V):
+            model.v[key].value = round(values[cols.v + index])

@@ -1,0 +1,254 @@
+"""Discretization of DCR: candidate relay sites and yaw sets (DESIGN §3).
+
+Candidate sites come from a documented generator:
+
+- a **polar grid** around the GS: rings every ``ring_step_m`` out to the farthest application
+  plus one ring, with a point every ``angle_step_deg`` on each ring (or a **square grid** with
+  spacing ``square_step_m``);
+- **segment points** every ``segment_step_m`` along each GS-application segment;
+- the relay positions of **seed** configurations, added exactly.
+
+Grid and segment points are kept only within ``corridor_m`` of some GS-application segment
+(when set), farther than the safety distance from the GS and from every application, and within
+link range of something. Seed sites are always kept.
+
+Yaw sets: every GS and site gets ``yaw_count`` yaws spaced uniformly over its layout's symmetry
+period, plus the seed yaws at that node. Seeds thus make the MILP optimum never worse than the
+seeded configuration.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from skyhaul_opt.configuration.model import Configuration
+from skyhaul_opt.instance.model import Instance, RadioLayout
+
+# Sites closer than this (m) are the same site.
+SAME_SITE_M = 1e-6
+
+
+@dataclass(frozen=True)
+class GridParameters:
+    """Parameters of the candidate-site and yaw generator (recorded in solution files).
+
+    Parameters
+    ----------
+    kind
+        ``"polar"`` or ``"square"``.
+    ring_step_m, angle_step_deg
+        Polar grid: ring spacing and angular step.
+    square_step_m
+        Square grid spacing.
+    segment_step_m
+        Spacing of points along each GS-application segment; 0 for none.
+    corridor_m
+        Keep grid points within this distance of a GS-application segment; ``None`` keeps all
+        points within the grid's radius.
+    yaw_count
+        Uniform yaws per symmetry period at the GS and at each site.
+    """
+
+    kind: str = "polar"
+    ring_step_m: float = 50.0
+    angle_step_deg: float = 15.0
+    square_step_m: float = 50.0
+    segment_step_m: float = 50.0
+    corridor_m: float | None = 150.0
+    yaw_count: int = 6
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("polar", "square"):
+            raise ValueError(f'grid kind must be "polar" or "square", got {self.kind!r}')
+        for name in ("ring_step_m", "angle_step_deg", "square_step_m"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be > 0, got {getattr(self, name)}")
+        if self.segment_step_m < 0:
+            raise ValueError(f"segment_step_m must be >= 0, got {self.segment_step_m}")
+        if self.corridor_m is not None and self.corridor_m < 0:
+            raise ValueError(f"corridor_m must be >= 0, got {self.corridor_m}")
+        if self.yaw_count < 1:
+            raise ValueError(f"yaw_count must be >= 1, got {self.yaw_count}")
+
+    def record(self) -> dict:
+        """The parameters as a JSON-ready dict."""
+        return asdict(self)
+
+
+@dataclass
+class Discretization:
+    """Candidate sites and yaw sets.
+
+    Attributes
+    ----------
+    sites
+        Site positions, shape ``(P, 2)``.
+    seeded
+        Whether each site comes from a seed configuration.
+    gs_yaws
+        Yaws of the GS (one, 0, when its radios are unlimited).
+    site_yaws
+        Yaws of each site.
+    parameters
+        The generator's parameters.
+    """
+
+    sites: np.ndarray
+    seeded: np.ndarray
+    gs_yaws: np.ndarray
+    site_yaws: list[np.ndarray]
+    parameters: GridParameters
+    seed_count: int = 0
+    notes: list[str] = field(default_factory=list)
+
+    def record(self) -> dict:
+        """What the solution file records about the grid."""
+        return {
+            **self.parameters.record(),
+            "sites": len(self.sites),
+            "seeded_sites": int(self.seeded.sum()),
+            "seeds": self.seed_count,
+            "gs_yaws": len(self.gs_yaws),
+            "yaws_per_site_max": max((len(y) for y in self.site_yaws), default=0),
+        }
+
+
+def _polar_points(params: GridParameters, radius: float) -> np.ndarray:
+    rings = np.arange(params.ring_step_m, radius + 1e-9, params.ring_step_m)
+    angles = np.radians(np.arange(0.0, 360.0 - 1e-9, params.angle_step_deg))
+    r, a = np.meshgrid(rings, angles, indexing="ij")
+    return np.column_stack([(r * np.cos(a)).ravel(), (r * np.sin(a)).ravel()])
+
+
+def _square_points(params: GridParameters, radius: float) -> np.ndarray:
+    steps = np.arange(-radius, radius + 1e-9, params.square_step_m)
+    x, y = np.meshgrid(steps, steps, indexing="ij")
+    points = np.column_stack([x.ravel(), y.ravel()])
+    return points[np.hypot(points[:, 0], points[:, 1]) <= radius + 1e-9]
+
+
+def _segment_points(params: GridParameters, apps: np.ndarray) -> np.ndarray:
+    if params.segment_step_m == 0:
+        return np.zeros((0, 2))
+    found = []
+    for app in apps:
+        length = math.hypot(*app)
+        for distance in np.arange(params.segment_step_m, length - 1e-9, params.segment_step_m):
+            found.append(app * distance / length)
+    return np.array(found).reshape(-1, 2)
+
+
+def distance_to_segments(points: np.ndarray, apps: np.ndarray) -> np.ndarray:
+    """Distance from each point to the nearest GS-application segment."""
+    if len(apps) == 0:
+        return np.full(len(points), np.inf)
+    lengths2 = np.sum(apps * apps, axis=1)
+    t = np.clip(points @ apps.T / lengths2, 0.0, 1.0)  # (P, K)
+    nearest = t[:, :, None] * apps[None, :, :]
+    gaps = np.hypot(*(points[:, None, :] - nearest).transpose(2, 0, 1))
+    return gaps.min(axis=1)
+
+
+def uniform_yaws(layout: RadioLayout, count: int) -> np.ndarray:
+    """``count`` yaws spaced over the layout's period (a single 0 for unlimited radios)."""
+    if layout.unlimited:
+        return np.zeros(1)
+    return np.arange(count) * (layout.period / count)
+
+
+def _with_yaws(base: np.ndarray, extra: list[float], period: float) -> np.ndarray:
+    values = np.concatenate([base, np.mod(np.asarray(extra, dtype=float), period)])
+    values = np.sort(values)
+    keep = np.concatenate([[True], np.diff(values) > 1e-12])
+    return values[keep]
+
+
+def discretize(
+    instance: Instance,
+    params: GridParameters = GridParameters(),
+    seeds: list[Configuration] | tuple[Configuration, ...] = (),
+) -> Discretization:
+    """Candidate sites and yaw sets for an instance.
+
+    Parameters
+    ----------
+    instance
+        The instance.
+    params
+        Generator parameters.
+    seeds
+        Configurations whose relay positions and yaws (and GS yaw) are added exactly.
+
+    Returns
+    -------
+    Discretization
+        Sites (grid and segment points first, then seed sites) and yaw sets.
+    """
+    apps = instance.app_positions
+    reach = float(instance.profile.max_range(instance.profile.threshold))
+    radius = float(np.max(np.hypot(apps[:, 0], apps[:, 1]))) + params.ring_step_m
+    if params.kind == "polar":
+        grid = _polar_points(params, radius)
+    else:
+        grid = _square_points(params, radius)
+    points = np.vstack([grid, _segment_points(params, apps)])
+    if params.corridor_m is not None and len(points):
+        points = points[distance_to_segments(points, apps) <= params.corridor_m + 1e-9]
+
+    safety = instance.flight.safety_distance
+    others = np.vstack([[0.0, 0.0], apps])
+    gaps = np.hypot(*(points[:, None, :] - others[None, :, :]).transpose(2, 0, 1))
+    points = points[(gaps >= safety).all(axis=1)] if len(points) else points
+    near_something = (
+        (gaps[(gaps >= safety).all(axis=1)] <= reach).any(axis=1) if len(points) else []
+    )
+    points = points[near_something] if len(points) else points
+
+    seed_sites, seed_yaws, gs_seed_yaws = [], [], []
+    for seed in seeds:
+        gs_seed_yaws.append(seed.ground_station.yaw)
+        for relay in seed.relays:
+            seed_sites.append((relay.x, relay.y))
+            seed_yaws.append(relay.yaw)
+
+    sites: list[tuple[float, float]] = []
+    seeded: list[bool] = []
+    extra_yaws: list[list[float]] = []
+    index_of: dict[tuple[int, int], int] = {}
+
+    def add(point: tuple[float, float], from_seed: bool, yaw: float | None) -> None:
+        key = (round(point[0] / SAME_SITE_M), round(point[1] / SAME_SITE_M))
+        index = index_of.get(key)
+        if index is None:
+            index_of[key] = len(sites)
+            sites.append((float(point[0]), float(point[1])))
+            seeded.append(from_seed)
+            extra_yaws.append([])
+            index = len(sites) - 1
+        seeded[index] = seeded[index] or from_seed
+        if yaw is not None:
+            extra_yaws[index].append(yaw)
+
+    for point in points:
+        add((point[0], point[1]), False, None)
+    for point, yaw in zip(seed_sites, seed_yaws, strict=True):
+        add(point, True, yaw)
+
+    relay_layout = instance.relay_radios
+    base = uniform_yaws(relay_layout, params.yaw_count)
+    site_yaws = [_with_yaws(base, extra, relay_layout.period) for extra in extra_yaws]
+    gs_layout = instance.ground_station
+    gs_yaws = uniform_yaws(gs_layout, params.yaw_count)
+    if not gs_layout.unlimited:
+        gs_yaws = _with_yaws(gs_yaws, gs_seed_yaws, gs_layout.period)
+    return Discretization(
+        sites=np.array(sites, dtype=float).reshape(-1, 2),
+        seeded=np.array(seeded, dtype=bool),
+        gs_yaws=gs_yaws,
+        site_yaws=site_yaws,
+        parameters=params,
+        seed_count=len(seeds),
+    )

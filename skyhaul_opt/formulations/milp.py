@@ -1,0 +1,254 @@
+"""``--method milp``: DCR solved exactly on a discretization, decoded and checked.
+
+Pipeline: discretize (sites and yaws, seeds added exactly) -> link tables -> model (matrix
+build for HiGHS by default, or the Pyomo model for any Pyomo solver) -> warm start from the
+best seed -> solve -> decode -> verify. If the verifier disagrees with the model the run fails
+loudly with :class:`~.decode.FormulationError`: that would be a formulation bug.
+
+Build, handoff and solve times are measured separately and recorded in the statistics.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from skyhaul_opt.configuration.model import Configuration, SolverOutput
+from skyhaul_opt.errors import InputError, NoSolutionError
+from skyhaul_opt.formulations.decode import FormulationError, decode, warm_start
+from skyhaul_opt.formulations.grid import GridParameters, discretize
+from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model
+from skyhaul_opt.formulations.matrix_model import Variant, build_matrix_model
+from skyhaul_opt.formulations.tables import build_tables
+from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.verifier import verify
+
+BUILD_PATHS = ("matrix", "pyomo")
+
+
+@dataclass(frozen=True)
+class MilpOptions:
+    """Options of ``--method milp``.
+
+    Parameters
+    ----------
+    grid
+        Discretization parameters.
+    budget
+        Maximize ``lambda`` with at most this many relays (instead of minimizing relays).
+    splittable
+        Splittable routing (flows) instead of one path per session.
+    build
+        ``"matrix"`` (numpy/scipy arrays straight into highspy) or ``"pyomo"``.
+    solver
+        ``"highs"`` or any solver Pyomo knows (forces the Pyomo build).
+    settings
+        Time limit, gap, threads, log.
+    seeds
+        Configurations added to the grid exactly; the best one warm-starts the solver.
+    write_model
+        Write the model (``.mps`` or ``.lp``) and its variable map here.
+    relay_limit
+        Consider only solutions with at most this many relays.
+    """
+
+    grid: GridParameters = field(default_factory=GridParameters)
+    budget: int | None = None
+    splittable: bool = False
+    build: str = "matrix"
+    solver: str = "highs"
+    settings: SolverSettings = field(default_factory=SolverSettings)
+    seeds: tuple[Configuration, ...] = ()
+    write_model: str | None = None
+    relay_limit: int | None = None
+    report: Callable[[str], None] | None = field(default=None, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.build not in BUILD_PATHS:
+            raise InputError("<argument>", "--build", f"must be matrix or pyomo, got {self.build}")
+        if self.budget is not None and self.budget < 0:
+            raise InputError("<argument>", "--budget", f"must be >= 0, got {self.budget}")
+        if self.write_model and Path(self.write_model).suffix.lower() not in (".mps", ".lp"):
+            raise InputError("<argument>", "--write-model", "the file must end in .mps or .lp")
+
+    def record(self) -> dict:
+        """The options as recorded in the solution file."""
+        s = self.settings
+        return {
+            "grid": self.grid.record(),
+            "budget": self.budget,
+            "splittable": self.splittable,
+            "build": self.effective_build,
+            "solver": self.solver,
+            "time_limit": s.time_limit,
+            "mip_gap": s.mip_gap,
+            "threads": s.threads,
+            "seeds": len(self.seeds),
+            "relay_limit": self.relay_limit,
+        }
+
+    @property
+    def effective_build(self) -> str:
+        """Solvers other than HiGHS need the Pyomo model."""
+        return "pyomo" if self.solver != "highs" else self.build
+
+
+def _usable_seeds(instance, seeds, variant):
+    """Seeds the verifier accepts for this variant, with their lambda, best first."""
+    target = 0.0 if variant.target is None else variant.target
+    found = []
+    for seed in seeds:
+        report = verify(instance, seed, target=target, fairness=False)
+        if not report.feasible:
+            continue
+        if variant.budget is not None and seed.relay_count > variant.budget:
+            continue
+        found.append((seed, report.lam))
+    if variant.target is None:
+        found.sort(key=lambda item: -item[1])
+    else:
+        found.sort(key=lambda item: item[0].relay_count)
+    return found
+
+
+def solve_milp(
+    instance: Instance, target_lambda: float = 1.0, options: MilpOptions | None = None
+) -> SolverOutput:
+    """Solve DCR exactly on a discretization.
+
+    Parameters
+    ----------
+    instance
+        The instance.
+    target_lambda
+        ``lambda`` the configuration must reach (minimum-relay objective); ignored with a
+        budget.
+    options
+        Grid, variant, solver and seeds.
+
+    Returns
+    -------
+    SolverOutput
+        The decoded configuration, and statistics: status, objective, bound, gap, times,
+        model size, grid.
+
+    Raises
+    ------
+    NoSolutionError
+        When the model is infeasible on this grid, or no incumbent was found in time.
+    FormulationError
+        When the verifier disagrees with the model.
+    """
+    options = options or MilpOptions()
+    say = options.report or (lambda _: None)
+    variant = (
+        Variant(None, budget=options.budget, splittable=options.splittable)
+        if options.budget is not None
+        else Variant(target_lambda, splittable=options.splittable)
+    )
+    seeds = _usable_seeds(instance, options.seeds, variant)
+    limits = [
+        v for v in (options.relay_limit, instance.max_relays, variant.budget) if v is not None
+    ]
+    if seeds and variant.target is not None:
+        limits.append(seeds[0][0].relay_count)
+    relay_limit = min(limits) if limits else None
+
+    begin = time.perf_counter()
+    grid = discretize(instance, options.grid, [s for s, _ in seeds])
+    tables = build_tables(instance, grid, variant.target, relay_limit)
+    tables_seconds = time.perf_counter() - begin
+    sizes = tables.sizes()
+
+    build = options.effective_build
+    begin = time.perf_counter()
+    matrix = build_matrix_model(tables, variant, relay_limit)
+    built = None
+    if build == "pyomo":
+        from skyhaul_opt.formulations.dcr_pyomo import build_pyomo_model
+
+        built = build_pyomo_model(tables, variant, relay_limit)
+    build_seconds = time.perf_counter() - begin
+    sizes.update(
+        variables=matrix.shape[1],
+        constraints=matrix.shape[0],
+        nonzeros=int(matrix.matrix.nnz),
+        binaries=int(matrix.integer.sum()),
+    )
+    say(
+        "model: {sites} sites, {links} links, {yaw_pairs} yaw pairs, {arcs} arcs, "
+        "{variables} variables ({binaries} binary), {constraints} constraints".format(**sizes)
+    )
+
+    start = None
+    if seeds:
+        start = warm_start(tables, matrix, variant, seeds[0][0], seeds[0][1])
+
+    if build == "pyomo":
+        from skyhaul_opt.formulations.pyomo_backend import solve_pyomo
+
+        if options.write_model:
+            built.model.write(options.write_model, io_options={"symbolic_solver_labels": True})
+        outcome = solve_pyomo(built, options.solver, options.settings, start)
+    else:
+        names = None
+        if options.write_model:
+            from skyhaul_opt.formulations.export import column_names, row_names
+
+            names = (column_names(tables, matrix), row_names(matrix))
+        outcome = solve_matrix_model(matrix, options.settings, start, names, options.write_model)
+    if options.write_model:
+        from skyhaul_opt.formulations.export import write_mapping
+
+        write_mapping(options.write_model, tables, matrix)
+
+    statistics = {
+        "status": outcome.status,
+        "proven_optimal": outcome.status == "optimal",
+        "objective": outcome.objective,
+        "bound": outcome.bound,
+        "gap": outcome.gap,
+        "tables_seconds": tables_seconds,
+        "build_seconds": build_seconds,
+        "handoff_seconds": outcome.handoff_seconds,
+        "milp_seconds": outcome.solve_seconds,
+        "nodes": outcome.nodes,
+        "warm_start": None if start is None else outcome.warm_start_accepted,
+        "seeds_usable": len(seeds),
+        "relay_limit": relay_limit,
+        "model": sizes,
+        "reductions": tables.reductions,
+        "grid": grid.record(),
+    }
+    if outcome.values is None:
+        what = (
+            "infeasible on this grid"
+            if outcome.status == "infeasible"
+            else (f"no incumbent found ({outcome.status})")
+        )
+        bound = "" if outcome.bound is None else f"; bound {outcome.bound:g}"
+        raise NoSolutionError(f"{instance.source}: milp: {what}{bound}")
+
+    configuration, model_lambda = decode(tables, matrix, variant, outcome.values)
+    _check(instance, configuration, variant, outcome.objective, model_lambda)
+    if variant.target is None:
+        statistics["model_lambda"] = model_lambda
+    return SolverOutput(configuration, parameters=options.record(), statistics=statistics)
+
+
+def _check(instance, configuration, variant, objective, model_lambda) -> None:
+    """Fail loudly when the verifier disagrees with the model."""
+    target = 0.0 if variant.target is None else variant.target
+    report = verify(instance, configuration, target=target, fairness=False)
+    problems = list(report.reasons)
+    if variant.target is not None and configuration.relay_count > round(objective):
+        problems.append(f"{configuration.relay_count} relays decoded, the model has {objective}")
+    if model_lambda is not None and report.lam < model_lambda - 1e-6:
+        problems.append(f"verified lambda {report.lam:.6f} < model lambda {model_lambda:.6f}")
+    if problems:
+        raise FormulationError(
+            f"{instance.source}: milp: the verifier disagrees with the model: "
+            + "; ".join(problems)
+        )

@@ -1,0 +1,462 @@
+"""Link tables of the DCR MILP: nodes, links, yaw combinations, radios and arcs (DESIGN §3).
+
+Everything the model needs is precomputed here with numpy, so that the Pyomo model and the
+matrix model are built from the same data:
+
+- **nodes**: ``0`` the GS, ``1..K`` the application UAVs, then the candidate sites;
+- **links**: unordered node pairs within aligned range (never application-application), each
+  with its length;
+- **combos**: per link, every pair of yaws ``(o, p)`` at its two ends with the serving radio at
+  both ends and the capacity ``C[i,o,j,p]`` (applications aim at their neighbour, so their end
+  is on boresight; a GS with unlimited radios gives every link its own aligned radio);
+- **radios**: the time-sharing groups ``(node, yaw, radio)``;
+- **arcs**: per session, the directed links it may use.
+
+Reductions, all exact for the model: combos whose capacity cannot carry the smallest demand
+that could use the link at the target ``lambda``; links left with no combo; arcs that lie on
+no source-sink path of their session; sites with fewer than two links (a relay on a path needs
+two); yaws dominated at their node (same radio for every link and no smaller off-boresight
+angle on any, when capacity falls with the angle).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import shortest_path
+
+from skyhaul_opt.formulations.grid import Discretization
+from skyhaul_opt.geometry import serving_radio
+from skyhaul_opt.instance.model import Instance, RadioLayout
+
+GS, APP, SITE = 0, 1, 2
+
+
+@dataclass
+class Tables:
+    """Precomputed data of one DCR MILP.
+
+    Attributes
+    ----------
+    instance, grid
+        What the tables were built from.
+    target
+        The fixed ``lambda`` (minimum-relay objective), or ``None`` for the budget variant.
+    kind, positions
+        Node kind (``GS``, ``APP``, ``SITE``) and position, per node.
+    site_of
+        For site nodes, the index into ``grid.sites``; -1 otherwise.
+    yaw_node, yaw_value
+        Yaw variables ``z``: the node and the yaw (radians) of each; applications and an
+        unlimited GS have none.
+    link_ends, link_length
+        Links ``(i, j)`` with ``i < j``.
+    combo_link, combo_yaw_i, combo_yaw_j, combo_capacity
+        Combos: link, yaw variable at each end (-1: none), capacity.
+    combo_radio_i, combo_radio_j
+        Radio (time-sharing group) of each combo at each end.
+    radio_node, radio_yaw
+        Per radio group: its node and its yaw variable (-1: always on).
+    arc_session, arc_link, arc_tail, arc_head
+        Arcs ``x``: session index, link, tail node, head node.
+    conflicts
+        Pairs of site nodes closer than the safety distance.
+    """
+
+    instance: Instance
+    grid: Discretization
+    target: float | None
+    kind: np.ndarray
+    positions: np.ndarray
+    site_of: np.ndarray
+    yaw_node: np.ndarray
+    yaw_value: np.ndarray
+    link_ends: np.ndarray
+    link_length: np.ndarray
+    combo_link: np.ndarray
+    combo_yaw_i: np.ndarray
+    combo_yaw_j: np.ndarray
+    combo_capacity: np.ndarray
+    combo_radio_i: np.ndarray
+    combo_radio_j: np.ndarray
+    radio_node: np.ndarray
+    radio_yaw: np.ndarray
+    arc_session: np.ndarray
+    arc_link: np.ndarray
+    arc_tail: np.ndarray
+    arc_head: np.ndarray
+    conflicts: np.ndarray
+    reductions: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def sessions(self):
+        """The instance's sessions, in order (session index = position)."""
+        return self.instance.sessions
+
+    @property
+    def site_nodes(self) -> np.ndarray:
+        """Node indices of the candidate sites."""
+        return np.flatnonzero(self.kind == SITE)
+
+    def sizes(self) -> dict[str, int]:
+        """Model size: sites, links, yaw pairs, arcs, yaw variables."""
+        return {
+            "sites": int(np.sum(self.kind == SITE)),
+            "links": len(self.link_ends),
+            "yaw_pairs": len(self.combo_link),
+            "arcs": len(self.arc_session),
+            "yaw_variables": len(self.yaw_node),
+            "radio_groups": len(self.radio_node),
+            "conflicts": len(self.conflicts),
+        }
+
+
+def _node_arrays(instance: Instance, grid: Discretization):
+    apps = instance.app_positions
+    positions = np.vstack([[0.0, 0.0], apps, grid.sites])
+    kind = np.concatenate([[GS], np.full(len(apps), APP), np.full(len(grid.sites), SITE)]).astype(
+        int
+    )
+    site_of = np.concatenate([[-1], np.full(len(apps), -1), np.arange(len(grid.sites))])
+    return kind, positions, site_of
+
+
+def _candidate_links(instance, kind, positions):
+    reach = float(instance.profile.max_range(instance.profile.threshold))
+    safety = instance.flight.safety_distance
+    n = len(kind)
+    i, j = np.triu_indices(n, k=1)
+    delta = positions[j] - positions[i]
+    length = np.hypot(delta[:, 0], delta[:, 1])
+    both_apps = (kind[i] == APP) & (kind[j] == APP)
+    too_close = (kind[i] == SITE) & (kind[j] == SITE) & (length < safety)
+    keep = (length <= reach) & (length > 0) & ~both_apps & ~too_close
+    conflicts = np.column_stack([i[too_close], j[too_close]])
+    return np.column_stack([i[keep], j[keep]]), length[keep], conflicts
+
+
+def _layout(instance: Instance, node_kind: int) -> RadioLayout | None:
+    if node_kind == GS:
+        return instance.ground_station
+    if node_kind == SITE:
+        return instance.relay_radios
+    return None  # application: aims at its neighbour
+
+
+def _yaw_sets(instance: Instance, grid: Discretization, kind: np.ndarray, site_of: np.ndarray):
+    """Yaw variables: (node, yaw) for the GS (finite radios) and every site."""
+    nodes, values = [], []
+    for node, node_kind in enumerate(kind):
+        if node_kind == GS and not instance.ground_station.unlimited:
+            yaws = grid.gs_yaws
+        elif node_kind == SITE:
+            yaws = grid.site_yaws[site_of[node]]
+        else:
+            continue
+        nodes += [node] * len(yaws)
+        values += list(yaws)
+    return np.array(nodes, dtype=int), np.array(values, dtype=float)
+
+
+def _end_terms(instance, kind, positions, links, yaw_node, yaw_value, end):
+    """Per (link, yaw at this end): the yaw variable, radio and off-boresight angle."""
+    this, other = links[:, end], links[:, 1 - end]
+    bearing = np.arctan2(
+        positions[other, 1] - positions[this, 1], positions[other, 0] - positions[this, 0]
+    )
+    order = np.argsort(yaw_node, kind="stable")
+    sorted_nodes = yaw_node[order]
+    start = np.searchsorted(sorted_nodes, this, side="left")
+    stop = np.searchsorted(sorted_nodes, this, side="right")
+    count = np.maximum(stop - start, 1)  # nodes without yaw variables: one fixed pseudo-yaw
+    link_index = np.repeat(np.arange(len(links)), count)
+    within = np.arange(len(link_index)) - np.repeat(np.cumsum(count) - count, count)
+    has_yaw = np.repeat(stop > start, count)
+    yaw_var = np.where(
+        has_yaw, order[np.minimum(np.repeat(start, count) + within, len(order) - 1)], -1
+    )
+    radio = np.full(len(link_index), -1)
+    alpha = np.zeros(len(link_index))
+    for node_kind in (GS, SITE):
+        layout = _layout(instance, node_kind)
+        if layout is None or layout.unlimited:
+            continue
+        mask = has_yaw & (kind[this[link_index]] == node_kind)
+        r, a = serving_radio(
+            bearing[link_index[mask]], yaw_value[yaw_var[mask]], layout.offsets_array
+        )
+        radio[mask], alpha[mask] = r, a
+    return link_index, yaw_var, radio, alpha
+
+
+def _combos(instance, links, length, ends_i, ends_j):
+    li, yi, ri, ai = ends_i
+    lj, yj, rj, aj = ends_j
+    count_i = np.bincount(li, minlength=len(links))
+    count_j = np.bincount(lj, minlength=len(links))
+    start_i = np.cumsum(count_i) - count_i
+    start_j = np.cumsum(count_j) - count_j
+    pairs = count_i * count_j
+    link = np.repeat(np.arange(len(links)), pairs)
+    offset = np.arange(len(link)) - np.repeat(np.cumsum(pairs) - pairs, pairs)
+    a = start_i[link] + offset // count_j[link]
+    b = start_j[link] + offset % count_j[link]
+    capacity = instance.profile.capacity(length[link], ai[a], aj[b])
+    return link, yi[a], yj[b], ri[a], rj[b], capacity
+
+
+def _radio_groups(kind, links, combo_link, combo_yaw, combo_radio, end):
+    """Radio-group ids for one end of every combo, and per group its node and yaw variable."""
+    node = links[combo_link, end]
+    # group key: a sited/GS radio is (yaw var, radio); an app is its node; a dedicated GS
+    # radio is its link.
+    dedicated = (kind[node] == GS) & (combo_yaw < 0)
+    app = kind[node] == APP
+    key = np.where(
+        app, -1 - node, np.where(dedicated, -(10**9) - combo_link, combo_yaw * 4096 + combo_radio)
+    )
+    return node, key
+
+
+def build_tables(
+    instance: Instance,
+    grid: Discretization,
+    target: float | None = 1.0,
+    relay_limit: int | None = None,
+) -> Tables:
+    """Precompute the MILP's data, with every exact reduction applied.
+
+    Parameters
+    ----------
+    instance
+        The instance.
+    grid
+        Candidate sites and yaw sets.
+    target
+        Fixed ``lambda`` of the minimum-relay objective; ``None`` for the budget variant
+        (``lambda`` is then a variable and only zero-capacity combos are dropped).
+    relay_limit
+        An upper bound on the relays of the solutions of interest (the budget, the fleet, or
+        the relays of a seed). A simple path through ``h`` relays uses ``h`` distinct sites, so
+        arcs that lie on no source-sink path of at most ``relay_limit + 1`` hops are dropped.
+
+    Returns
+    -------
+    Tables
+        The model data.
+    """
+    kind, _, _ = _node_arrays(instance, grid)
+    alive = kind == SITE
+    while True:
+        tables = _build(instance, grid, target, relay_limit, alive.copy())
+        used = np.zeros(len(kind), dtype=bool)
+        used[tables.arc_tail] = used[tables.arc_head] = True
+        unused = alive & ~used
+        if not unused.any():
+            tables.reductions["sites_kept"] = int(alive.sum())
+            return tables
+        alive &= used  # sites on no usable arc: drop them and their links, yaws, combos
+
+
+def _build(instance, grid, target, relay_limit, alive_sites) -> Tables:
+    kind, positions, site_of = _node_arrays(instance, grid)
+    links, length, conflicts = _candidate_links(instance, kind, positions)
+    reductions = {"sites_generated": int(np.sum(kind == SITE))}
+    sessions = instance.sessions
+    demands = np.array([s.demand for s in sessions])
+    need = 0.0 if target is None else target
+
+    for _ in range(len(kind) + 1):
+        yaw_node, yaw_value = _yaw_sets(instance, grid, kind, site_of)
+        keep_yaw = (kind[yaw_node] != SITE) | alive_sites[yaw_node]
+        yaw_node, yaw_value = yaw_node[keep_yaw], yaw_value[keep_yaw]
+        ok = ~((kind[links[:, 0]] == SITE) & ~alive_sites[links[:, 0]])
+        ok &= ~((kind[links[:, 1]] == SITE) & ~alive_sites[links[:, 1]])
+        links_now, length_now = links[ok], length[ok]
+        ends_i = _end_terms(instance, kind, positions, links_now, yaw_node, yaw_value, 0)
+        ends_j = _end_terms(instance, kind, positions, links_now, yaw_node, yaw_value, 1)
+        combo = _combos(instance, links_now, length_now, ends_i, ends_j)
+        c_link, c_yi, c_yj, c_ri, c_rj, c_cap = combo
+        # the smallest demand that may use each link: sessions of its app ends, or all
+        user_demand = _smallest_user_demand(instance, kind, links_now, demands)
+        useful = c_cap > 0
+        if need > 0:
+            useful &= c_cap >= need * user_demand[c_link] * (1 - 1e-12)
+        c_link, c_yi, c_yj, c_ri, c_rj, c_cap = (
+            v[useful] for v in (c_link, c_yi, c_yj, c_ri, c_rj, c_cap)
+        )
+        link_alive = np.bincount(c_link, minlength=len(links_now)) > 0
+        degree = np.bincount(links_now[link_alive].ravel(), minlength=len(kind))
+        dead = alive_sites & (degree < 2)
+        if not dead.any():
+            break
+        alive_sites &= ~dead
+
+    # renumber links to the live ones
+    live = np.flatnonzero(link_alive)
+    renumber = np.full(len(links_now), -1)
+    renumber[live] = np.arange(len(live))
+    links_now, length_now = links_now[live], length_now[live]
+    c_link = renumber[c_link]
+
+    c_link, c_yi, c_yj, c_ri, c_rj, c_cap, yaw_node, yaw_value = _drop_dominated_yaws(
+        instance,
+        kind,
+        positions,
+        links_now,
+        yaw_node,
+        yaw_value,
+        (c_link, c_yi, c_yj, c_ri, c_rj, c_cap),
+        reductions,
+    )
+
+    node_i, key_i = _radio_groups(kind, links_now, c_link, c_yi, c_ri, 0)
+    node_j, key_j = _radio_groups(kind, links_now, c_link, c_yj, c_rj, 1)
+    keys, inverse = np.unique(np.concatenate([key_i, key_j]), return_inverse=True)
+    group_i, group_j = inverse[: len(key_i)], inverse[len(key_i) :]
+    radio_node = np.zeros(len(keys), dtype=int)
+    radio_yaw = np.full(len(keys), -1)
+    radio_node[group_i], radio_node[group_j] = node_i, node_j
+    radio_yaw[group_i], radio_yaw[group_j] = c_yi, c_yj
+
+    arcs = _arcs(instance, kind, links_now, c_link, c_cap, demands, need, relay_limit)
+    used_sites = np.zeros(len(kind), dtype=bool)
+    used_sites[links_now.ravel()] = True
+    conflicts = (
+        conflicts[used_sites[conflicts[:, 0]] & used_sites[conflicts[:, 1]]]
+        if len(conflicts)
+        else conflicts.reshape(0, 2)
+    )
+    reductions["sites_kept"] = int(np.sum((kind == SITE) & used_sites))
+    return Tables(
+        instance=instance,
+        grid=grid,
+        target=target,
+        kind=kind,
+        positions=positions,
+        site_of=site_of,
+        yaw_node=yaw_node,
+        yaw_value=yaw_value,
+        link_ends=links_now,
+        link_length=length_now,
+        combo_link=c_link,
+        combo_yaw_i=c_yi,
+        combo_yaw_j=c_yj,
+        combo_capacity=c_cap,
+        combo_radio_i=group_i,
+        combo_radio_j=group_j,
+        radio_node=radio_node,
+        radio_yaw=radio_yaw,
+        arc_session=arcs[0],
+        arc_link=arcs[1],
+        arc_tail=arcs[2],
+        arc_head=arcs[3],
+        conflicts=conflicts,
+        reductions=reductions,
+    )
+
+
+def _smallest_user_demand(instance, kind, links, demands):
+    """Per link, the smallest demand of a session that could route over it."""
+    app_demand = np.full(len(kind), np.inf)
+    for index, app in enumerate(instance.applications, start=1):
+        app_demand[index] = min(s.demand for s in instance.sessions if s.app == app.id)
+    smallest = demands.min() if len(demands) else 0.0
+    i, j = links[:, 0], links[:, 1]
+    return np.where(
+        kind[i] == APP, app_demand[i], np.where(kind[j] == APP, app_demand[j], smallest)
+    )
+
+
+def _drop_dominated_yaws(instance, kind, positions, links, yaw_node, yaw_value, combo, reductions):
+    """Remove yaws that are never better than another yaw of the same node."""
+    c_link, c_yi, c_yj, c_ri, c_rj, c_cap = combo
+    p = instance.profile
+    monotone = p.b <= 0 and p.c <= 0 and p.e <= 0
+    dropped = np.zeros(len(yaw_node), dtype=bool)
+    if monotone:
+        for node in np.unique(yaw_node):
+            variables = np.flatnonzero(yaw_node == node)
+            if len(variables) < 2:
+                continue
+            incident = np.flatnonzero((links[:, 0] == node) | (links[:, 1] == node))
+            if len(incident) == 0:
+                continue
+            layout = instance.ground_station if kind[node] == GS else instance.relay_radios
+            other = np.where(links[incident, 0] == node, links[incident, 1], links[incident, 0])
+            delta = positions[other] - positions[node]
+            bearings = np.arctan2(delta[:, 1], delta[:, 0])
+            dominated = dominated_yaws(layout, bearings, yaw_value[variables])
+            dropped[variables[dominated]] = True
+    keep_combo = ~(
+        ((c_yi >= 0) & dropped[np.maximum(c_yi, 0)]) | ((c_yj >= 0) & dropped[np.maximum(c_yj, 0)])
+    )
+    reductions["yaws_dominated"] = int(dropped.sum())
+    # renumber yaw variables
+    kept = np.flatnonzero(~dropped)
+    renumber = np.full(len(yaw_node), -1)
+    renumber[kept] = np.arange(len(kept))
+    c_yi = np.where(c_yi >= 0, renumber[np.maximum(c_yi, 0)], -1)
+    c_yj = np.where(c_yj >= 0, renumber[np.maximum(c_yj, 0)], -1)
+    combo = tuple(v[keep_combo] for v in (c_link, c_yi, c_yj, c_ri, c_rj, c_cap))
+    return (*combo, yaw_node[kept], yaw_value[kept])
+
+
+def dominated_yaws(layout: RadioLayout, bearings: np.ndarray, yaws: np.ndarray) -> np.ndarray:
+    """Which yaws of a node are dominated by another yaw of the same node.
+
+    Yaw ``q`` dominates ``o`` when it serves every neighbour by the same radio and no farther
+    off boresight, and strictly closer somewhere (or equally, and ``q`` is listed first).
+    """
+    radio, alpha = serving_radio(bearings[None, :], yaws[:, None], layout.offsets_array)
+    size = np.abs(alpha)
+    same_radio = (radio[:, None, :] == radio[None, :, :]).all(axis=2)
+    no_worse = (size[None, :, :] <= size[:, None, :] + 1e-12).all(axis=2)  # [o, o'] o' <= o
+    strictly = (size[None, :, :] < size[:, None, :] - 1e-12).any(axis=2)
+    better = same_radio & no_worse
+    count = len(yaws)
+    dominated = np.zeros(count, dtype=bool)
+    for o in range(count):
+        for q in range(count):
+            if q == o or dominated[q]:
+                continue
+            if better[o, q] and (strictly[o, q] or q < o):
+                dominated[o] = True
+                break
+    return dominated
+
+
+def _arcs(instance, kind, links, c_link, c_cap, demands, need, relay_limit):
+    """Per session: directed links it may use, on a short enough source-sink path."""
+    best = np.zeros(len(links))
+    np.maximum.at(best, c_link, c_cap)
+    app_node = {app.id: index for index, app in enumerate(instance.applications, start=1)}
+    n = len(kind)
+    found = [[], [], [], []]
+    for s, session in enumerate(instance.sessions):
+        source = app_node[session.app] if session.direction == "upstream" else 0
+        sink = 0 if session.direction == "upstream" else app_node[session.app]
+        carries = best >= need * demands[s] * (1 - 1e-12)
+        if need == 0:
+            carries = best > 0
+        tails = []
+        for tail_end in (0, 1):
+            tail, head = links[:, tail_end], links[:, 1 - tail_end]
+            ok = carries & ((tail == source) | (kind[tail] == SITE))
+            ok &= (head == sink) | (kind[head] == SITE)
+            tails.append(np.flatnonzero(ok))
+        link_ids = np.concatenate(tails)
+        tail = np.concatenate([links[tails[0], 0], links[tails[1], 1]])
+        head = np.concatenate([links[tails[0], 1], links[tails[1], 0]])
+        graph = coo_matrix((np.ones(len(tail)), (tail, head)), shape=(n, n)).tocsr()
+        from_source = shortest_path(graph, indices=source, unweighted=True)
+        to_sink = shortest_path(graph.T.tocsr(), indices=sink, unweighted=True)
+        hops = from_source[tail] + 1 + to_sink[head]
+        on_path = hops <= (np.inf if relay_limit is None else relay_limit + 1)
+        found[0].append(np.full(int(on_path.sum()), s))
+        found[1].append(link_ids[on_path])
+        found[2].append(tail[on_path])
+        found[3].append(head[on_path])
+    return tuple(np.concatenate(f).astype(int) if f else np.zeros(0, int) for f in found)
