@@ -19,7 +19,9 @@ Variables:
 - ``g[i,o,j,p]`` in ``[0, 1]``: time share of link ``{i, j}`` at yaws ``(o, p)`` (the
   paper's ``gamma_{ij}``; in- and out-directions are one time share because the radios are
   half-duplex and the capacity is symmetric);
-- budget variant: ``lam`` in ``[0, 1]`` and ``w[k,i,j] = lam * x[k,i,j]`` (McCormick).
+- budget variant: ``lam`` in ``[lambda_floor, 1]`` (positive: with ``lam = 0`` every
+  capacity row would hold and routes could use links that do not exist; see
+  :func:`~.matrix_model.lambda_floor`) and ``w[k,i,j] = lam * x[k,i,j]`` (McCormick).
 
 Constraints and the paper's equations:
 
@@ -57,14 +59,16 @@ from dataclasses import dataclass
 import numpy as np
 import pyomo.environ as pyo
 
-from skyhaul_opt.formulations.matrix_model import (
+from skyhaul_opt.formulations.kinds import GS, SITE
+from skyhaul_opt.formulations.tables import Tables
+from skyhaul_opt.formulations.variant import (
     ColumnLayout,
     Variant,
     fleet_limit,
+    lambda_floor,
     layout_columns,
     terminals,
 )
-from skyhaul_opt.formulations.tables import GS, SITE, Tables
 
 
 def node_names(tables: Tables) -> list[str]:
@@ -147,7 +151,7 @@ def build_pyomo_model(tables: Tables, variant: Variant, relay_limit: int | None 
     )
     m.g = pyo.Var(m.G, bounds=(0, 1), doc="time share of link {i,j} at yaws (o,p)")
     if budget:
-        m.lam = pyo.Var(bounds=(0, 1), doc="common satisfaction lambda")
+        m.lam = pyo.Var(bounds=(lambda_floor(tables), 1), doc="common satisfaction (> 0)")
         if not variant.splittable:
             m.w = pyo.Var(m.A, bounds=(0, 1), doc="lambda * x")
 

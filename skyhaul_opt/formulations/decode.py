@@ -15,8 +15,10 @@ import numpy as np
 
 from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
 from skyhaul_opt.errors import SkyhaulError
-from skyhaul_opt.formulations.matrix_model import MatrixModel, Variant, terminals
-from skyhaul_opt.formulations.tables import APP, SITE, Tables
+from skyhaul_opt.formulations.kinds import APP, SITE
+from skyhaul_opt.formulations.matrix_model import MatrixModel
+from skyhaul_opt.formulations.tables import Tables
+from skyhaul_opt.formulations.variant import Variant, terminals
 from skyhaul_opt.geometry import serving_radio
 from skyhaul_opt.instance.model import GS_ID
 
@@ -228,7 +230,7 @@ def _matching_yaw(tables, node, variables, yaw, layout) -> int | None:
 
     Dominating means the same radios and no larger off-boresight angles on the node's links:
     the tables may have dropped the seed's own yaw as dominated
-    (:func:`~.tables.dominated_yaws`).
+    (:func:`~.yaw_dominance.dominated_yaws`).
     """
     period = layout.period
     values = tables.yaw_value[variables]

@@ -9,8 +9,9 @@ Candidate sites come from a documented generator:
 - the relay positions of **seed** configurations, added exactly.
 
 Grid and segment points are kept only within ``corridor_m`` of some GS-application segment
-(when set), farther than the safety distance from the GS and from every application, and within
-link range of something. Seed sites are always kept.
+(when set) and farther than the safety distance from the GS and from every application. Seed
+sites are always kept, with their exact coordinates (a seed replaces a grid point within
+1e-6 m of it).
 
 Yaw sets: every GS and site gets ``yaw_count`` yaws spaced uniformly over its layout's symmetry
 period, plus the seed yaws at that node. Seeds thus make the MILP optimum never worse than the
@@ -64,12 +65,21 @@ class GridParameters:
         if self.kind not in ("polar", "square"):
             raise ValueError(f'grid kind must be "polar" or "square", got {self.kind!r}')
         for name in ("ring_step_m", "angle_step_deg", "square_step_m"):
-            if not getattr(self, name) > 0:
-                raise ValueError(f"{name} must be > 0, got {getattr(self, name)}")
-        if self.segment_step_m < 0:
-            raise ValueError(f"segment_step_m must be >= 0, got {self.segment_step_m}")
-        if self.corridor_m is not None and self.corridor_m < 0:
-            raise ValueError(f"corridor_m must be >= 0, got {self.corridor_m}")
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {value}")
+        if not (math.isfinite(self.segment_step_m) and self.segment_step_m >= 0):
+            raise ValueError(
+                f"segment_step_m must be a finite number >= 0, got {self.segment_step_m}"
+            )
+        if self.corridor_m is not None and not (
+            math.isfinite(self.corridor_m) and self.corridor_m >= 0
+        ):
+            raise ValueError(
+                f"corridor_m must be a finite number >= 0 or None, got {self.corridor_m}"
+            )
+        if isinstance(self.yaw_count, bool) or not isinstance(self.yaw_count, int):
+            raise ValueError(f"yaw_count must be an integer, got {self.yaw_count!r}")
         if self.yaw_count < 1:
             raise ValueError(f"yaw_count must be >= 1, got {self.yaw_count}")
 
@@ -124,7 +134,8 @@ def _polar_points(params: GridParameters, radius: float) -> np.ndarray:
 
 
 def _square_points(params: GridParameters, radius: float) -> np.ndarray:
-    steps = np.arange(-radius, radius + 1e-9, params.square_step_m)
+    count = math.ceil(radius / params.square_step_m)
+    steps = np.arange(-count, count + 1) * params.square_step_m  # the GS is a lattice point
     x, y = np.meshgrid(steps, steps, indexing="ij")
     points = np.column_stack([x.ravel(), y.ravel()])
     return points[np.hypot(points[:, 0], points[:, 1]) <= radius + 1e-9]
@@ -188,7 +199,6 @@ def discretize(
         Sites (grid and segment points first, then seed sites) and yaw sets.
     """
     apps = instance.app_positions
-    reach = float(instance.profile.max_range(instance.profile.threshold))
     radius = float(np.max(np.hypot(apps[:, 0], apps[:, 1]))) + params.ring_step_m
     if params.kind == "polar":
         grid = _polar_points(params, radius)
@@ -200,12 +210,9 @@ def discretize(
 
     safety = instance.flight.safety_distance
     others = np.vstack([[0.0, 0.0], apps])
-    gaps = np.hypot(*(points[:, None, :] - others[None, :, :]).transpose(2, 0, 1))
-    points = points[(gaps >= safety).all(axis=1)] if len(points) else points
-    near_something = (
-        (gaps[(gaps >= safety).all(axis=1)] <= reach).any(axis=1) if len(points) else []
-    )
-    points = points[near_something] if len(points) else points
+    if len(points):
+        gaps = np.hypot(*(points[:, None, :] - others[None, :, :]).transpose(2, 0, 1))
+        points = points[(gaps >= safety).all(axis=1)]
 
     seed_sites, seed_yaws, gs_seed_yaws = [], [], []
     for seed in seeds:
@@ -222,6 +229,13 @@ def discretize(
     def add(point: tuple[float, float], from_seed: bool, yaw: float | None) -> None:
         key = (round(point[0] / SAME_SITE_M), round(point[1] / SAME_SITE_M))
         index = index_of.get(key)
+        if from_seed:  # a seed keeps its exact coordinates, and may replace a grid point
+            index = None
+            for other, (x, y) in enumerate(sites):
+                if math.hypot(point[0] - x, point[1] - y) < SAME_SITE_M:
+                    index = other
+                    sites[other] = (float(point[0]), float(point[1]))
+                    break
         if index is None:
             index_of[key] = len(sites)
             sites.append((float(point[0]), float(point[1])))

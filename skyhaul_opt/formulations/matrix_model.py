@@ -9,50 +9,21 @@ one go, so building costs milliseconds where a Pyomo build costs seconds.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.sparse import coo_matrix, csc_matrix
 
-from skyhaul_opt.formulations.tables import GS, SITE, Tables
-
-
-@dataclass(frozen=True)
-class Variant:
-    """Which DCR program: fixed ``lambda`` (minimum relays) or a relay budget (max ``lambda``).
-
-    Parameters
-    ----------
-    target
-        Fixed ``lambda`` for the minimum-relay objective; ``None`` for the budget variant.
-    budget
-        Relay budget of the budget variant.
-    splittable
-        Routing as splittable flows (continuous ``x``).
-    """
-
-    target: float | None = 1.0
-    budget: int | None = None
-    splittable: bool = False
-
-    def __post_init__(self) -> None:
-        if (self.target is None) == (self.budget is None):
-            raise ValueError("give exactly one of a target lambda and a relay budget")
-
-
-@dataclass
-class ColumnLayout:
-    """Where each variable family starts in the column vector."""
-
-    z: int
-    x: int
-    g: int
-    lam: int | None
-    w: int | None
-    v: int | None
-    count: int
-    aim_app: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
-    aim_link: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+from skyhaul_opt.formulations.kinds import GS, SITE
+from skyhaul_opt.formulations.tables import Tables
+from skyhaul_opt.formulations.variant import (
+    ColumnLayout,
+    Variant,
+    fleet_limit,
+    lambda_floor,
+    layout_columns,
+    terminals,
+)
 
 
 @dataclass
@@ -100,44 +71,6 @@ class _Rows:
         self.count += count
 
 
-def _aim_columns(tables: Tables) -> tuple[np.ndarray, np.ndarray]:
-    """(app node, link) pairs for applications with two sessions: which neighbour they aim at."""
-    apps, links = [], []
-    ends = tables.link_ends
-    for index, app in enumerate(tables.instance.applications, start=1):
-        if len(app.directions) < 2:
-            continue
-        incident = np.flatnonzero((ends[:, 0] == index) | (ends[:, 1] == index))
-        apps += [index] * len(incident)
-        links += list(incident)
-    return np.array(apps, dtype=int), np.array(links, dtype=int)
-
-
-def layout_columns(tables: Tables, variant: Variant) -> ColumnLayout:
-    """The column layout for a variant."""
-    n_z, n_x, n_g = len(tables.yaw_node), len(tables.arc_session), len(tables.combo_link)
-    z, x, g = 0, n_z, n_z + n_x
-    cursor = g + n_g
-    lam = w = None
-    if variant.target is None:
-        lam = cursor
-        cursor += 1
-        if not variant.splittable:
-            w = cursor
-            cursor += n_x
-    aim_app, aim_link = _aim_columns(tables)
-    v = cursor if len(aim_app) else None
-    cursor += len(aim_app)
-    return ColumnLayout(z, x, g, lam, w, v, cursor, aim_app, aim_link)
-
-
-def fleet_limit(tables: Tables, variant: Variant, relay_limit: int | None) -> int | None:
-    """The most relays allowed: the fleet, the budget and any known bound, whichever is least."""
-    limits = [tables.instance.max_relays, variant.budget, relay_limit]
-    limits = [v for v in limits if v is not None]
-    return min(limits) if limits else None
-
-
 def build_matrix_model(
     tables: Tables, variant: Variant, relay_limit: int | None = None
 ) -> MatrixModel:
@@ -175,6 +108,7 @@ def build_matrix_model(
         integer[cols.v :] = True
     if budget:
         cost[cols.lam] = -1.0  # maximize lambda
+        lower[cols.lam] = lambda_floor(tables)
     else:
         cost[cols.z : cols.z + n_z] = site_z.astype(float)  # minimize relays
 
@@ -377,18 +311,6 @@ def build_matrix_model(
         row_blocks=rows.blocks,
         sense="max" if budget else "min",
     )
-
-
-def terminals(tables: Tables) -> tuple[np.ndarray, np.ndarray]:
-    """Source and sink node of every session."""
-    app_node = {app.id: index for index, app in enumerate(tables.instance.applications, start=1)}
-    sources, sinks = [], []
-    for session in tables.sessions:
-        app = app_node[session.app]
-        upstream = session.direction == "upstream"
-        sources.append(app if upstream else 0)
-        sinks.append(0 if upstream else app)
-    return np.array(sources, dtype=int), np.array(sinks, dtype=int)
 
 
 def _deployed_columns(tables: Tables, z_index: np.ndarray) -> dict[int, list[int]]:

@@ -20,8 +20,9 @@ from skyhaul_opt.errors import InputError, NoSolutionError
 from skyhaul_opt.formulations.decode import FormulationError, decode, warm_start
 from skyhaul_opt.formulations.grid import GridParameters, discretize
 from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model
-from skyhaul_opt.formulations.matrix_model import Variant, build_matrix_model
+from skyhaul_opt.formulations.matrix_model import build_matrix_model
 from skyhaul_opt.formulations.tables import build_tables
+from skyhaul_opt.formulations.variant import Variant
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.verifier import verify
 

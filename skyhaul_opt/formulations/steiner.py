@@ -21,9 +21,10 @@ from scipy.sparse import coo_matrix
 
 from skyhaul_opt.configuration.model import PathShare, SolverOutput
 from skyhaul_opt.errors import NoSolutionError
-from skyhaul_opt.formulations.grid import GridParameters, discretize
+from skyhaul_opt.formulations.grid import Discretization, GridParameters, discretize
 from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model
-from skyhaul_opt.formulations.matrix_model import ColumnLayout, MatrixModel
+from skyhaul_opt.formulations.matrix_model import MatrixModel
+from skyhaul_opt.formulations.variant import ColumnLayout
 from skyhaul_opt.heuristics.orient_all import orient_configuration
 from skyhaul_opt.instance.model import GS_ID, Instance
 
@@ -45,6 +46,7 @@ def grid_steiner(
     instance: Instance,
     grid: GridParameters | None = None,
     settings: SolverSettings | None = None,
+    discretization: Discretization | None = None,
 ) -> SteinerResult:
     """Solve the connectivity-only relay placement on the grid.
 
@@ -56,6 +58,8 @@ def grid_steiner(
         Grid parameters (the same generator as ``--method milp``).
     settings
         Solver limits.
+    discretization
+        Use these sites instead of generating them from ``grid``.
 
     Returns
     -------
@@ -63,7 +67,8 @@ def grid_steiner(
         ``relays`` is ``None`` when no solution was found.
     """
     begin = time.perf_counter()
-    discretization = discretize(instance, grid or GridParameters())
+    if discretization is None:
+        discretization = discretize(instance, grid or GridParameters())
     sites = discretization.sites
     apps = instance.app_positions
     positions = np.vstack([[0.0, 0.0], apps, sites])

@@ -24,14 +24,13 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import shortest_path
 
+from skyhaul_opt.formulations.arcs import session_arcs
 from skyhaul_opt.formulations.grid import Discretization
+from skyhaul_opt.formulations.kinds import APP, GS, SITE
+from skyhaul_opt.formulations.yaw_dominance import drop_dominated_yaws
 from skyhaul_opt.geometry import serving_radio
 from skyhaul_opt.instance.model import Instance, RadioLayout
-
-GS, APP, SITE = 0, 1, 2
 
 
 @dataclass
@@ -102,8 +101,10 @@ class Tables:
 
     def sizes(self) -> dict[str, int]:
         """Model size: sites, links, yaw pairs, arcs, yaw variables."""
+        kept = np.zeros(len(self.kind), dtype=bool)
+        kept[self.link_ends.ravel()] = True
         return {
-            "sites": int(np.sum(self.kind == SITE)),
+            "sites": int(np.sum((self.kind == SITE) & kept)),
             "links": len(self.link_ends),
             "yaw_pairs": len(self.combo_link),
             "arcs": len(self.arc_session),
@@ -174,9 +175,10 @@ def _end_terms(instance, kind, positions, links, yaw_node, yaw_value, end):
     link_index = np.repeat(np.arange(len(links)), count)
     within = np.arange(len(link_index)) - np.repeat(np.cumsum(count) - count, count)
     has_yaw = np.repeat(stop > start, count)
-    yaw_var = np.where(
-        has_yaw, order[np.minimum(np.repeat(start, count) + within, len(order) - 1)], -1
-    )
+    yaw_var = np.full(len(link_index), -1)
+    if len(order):
+        slot = np.minimum(np.repeat(start, count) + within, len(order) - 1)
+        yaw_var = np.where(has_yaw, order[slot], -1)
     radio = np.full(len(link_index), -1)
     alpha = np.zeros(len(link_index))
     for node_kind in (GS, SITE):
@@ -301,7 +303,7 @@ def _build(instance, grid, target, relay_limit, alive_sites) -> Tables:
     links_now, length_now = links_now[live], length_now[live]
     c_link = renumber[c_link]
 
-    c_link, c_yi, c_yj, c_ri, c_rj, c_cap, yaw_node, yaw_value = _drop_dominated_yaws(
+    c_link, c_yi, c_yj, c_ri, c_rj, c_cap, yaw_node, yaw_value = drop_dominated_yaws(
         instance,
         kind,
         positions,
@@ -321,7 +323,7 @@ def _build(instance, grid, target, relay_limit, alive_sites) -> Tables:
     radio_node[group_i], radio_node[group_j] = node_i, node_j
     radio_yaw[group_i], radio_yaw[group_j] = c_yi, c_yj
 
-    arcs = _arcs(instance, kind, links_now, c_link, c_cap, demands, need, relay_limit)
+    arcs = session_arcs(instance, kind, links_now, c_link, c_cap, demands, need, relay_limit)
     used_sites = np.zeros(len(kind), dtype=bool)
     used_sites[links_now.ravel()] = True
     conflicts = (
@@ -368,95 +370,3 @@ def _smallest_user_demand(instance, kind, links, demands):
     return np.where(
         kind[i] == APP, app_demand[i], np.where(kind[j] == APP, app_demand[j], smallest)
     )
-
-
-def _drop_dominated_yaws(instance, kind, positions, links, yaw_node, yaw_value, combo, reductions):
-    """Remove yaws that are never better than another yaw of the same node."""
-    c_link, c_yi, c_yj, c_ri, c_rj, c_cap = combo
-    p = instance.profile
-    monotone = p.b <= 0 and p.c <= 0 and p.e <= 0
-    dropped = np.zeros(len(yaw_node), dtype=bool)
-    if monotone:
-        for node in np.unique(yaw_node):
-            variables = np.flatnonzero(yaw_node == node)
-            if len(variables) < 2:
-                continue
-            incident = np.flatnonzero((links[:, 0] == node) | (links[:, 1] == node))
-            if len(incident) == 0:
-                continue
-            layout = instance.ground_station if kind[node] == GS else instance.relay_radios
-            other = np.where(links[incident, 0] == node, links[incident, 1], links[incident, 0])
-            delta = positions[other] - positions[node]
-            bearings = np.arctan2(delta[:, 1], delta[:, 0])
-            dominated = dominated_yaws(layout, bearings, yaw_value[variables])
-            dropped[variables[dominated]] = True
-    keep_combo = ~(
-        ((c_yi >= 0) & dropped[np.maximum(c_yi, 0)]) | ((c_yj >= 0) & dropped[np.maximum(c_yj, 0)])
-    )
-    reductions["yaws_dominated"] = int(dropped.sum())
-    # renumber yaw variables
-    kept = np.flatnonzero(~dropped)
-    renumber = np.full(len(yaw_node), -1)
-    renumber[kept] = np.arange(len(kept))
-    c_yi = np.where(c_yi >= 0, renumber[np.maximum(c_yi, 0)], -1)
-    c_yj = np.where(c_yj >= 0, renumber[np.maximum(c_yj, 0)], -1)
-    combo = tuple(v[keep_combo] for v in (c_link, c_yi, c_yj, c_ri, c_rj, c_cap))
-    return (*combo, yaw_node[kept], yaw_value[kept])
-
-
-def dominated_yaws(layout: RadioLayout, bearings: np.ndarray, yaws: np.ndarray) -> np.ndarray:
-    """Which yaws of a node are dominated by another yaw of the same node.
-
-    Yaw ``q`` dominates ``o`` when it serves every neighbour by the same radio and no farther
-    off boresight, and strictly closer somewhere (or equally, and ``q`` is listed first).
-    """
-    radio, alpha = serving_radio(bearings[None, :], yaws[:, None], layout.offsets_array)
-    size = np.abs(alpha)
-    same_radio = (radio[:, None, :] == radio[None, :, :]).all(axis=2)
-    no_worse = (size[None, :, :] <= size[:, None, :] + 1e-12).all(axis=2)  # [o, o'] o' <= o
-    strictly = (size[None, :, :] < size[:, None, :] - 1e-12).any(axis=2)
-    better = same_radio & no_worse
-    count = len(yaws)
-    dominated = np.zeros(count, dtype=bool)
-    for o in range(count):
-        for q in range(count):
-            if q == o or dominated[q]:
-                continue
-            if better[o, q] and (strictly[o, q] or q < o):
-                dominated[o] = True
-                break
-    return dominated
-
-
-def _arcs(instance, kind, links, c_link, c_cap, demands, need, relay_limit):
-    """Per session: directed links it may use, on a short enough source-sink path."""
-    best = np.zeros(len(links))
-    np.maximum.at(best, c_link, c_cap)
-    app_node = {app.id: index for index, app in enumerate(instance.applications, start=1)}
-    n = len(kind)
-    found = [[], [], [], []]
-    for s, session in enumerate(instance.sessions):
-        source = app_node[session.app] if session.direction == "upstream" else 0
-        sink = 0 if session.direction == "upstream" else app_node[session.app]
-        carries = best >= need * demands[s] * (1 - 1e-12)
-        if need == 0:
-            carries = best > 0
-        tails = []
-        for tail_end in (0, 1):
-            tail, head = links[:, tail_end], links[:, 1 - tail_end]
-            ok = carries & ((tail == source) | (kind[tail] == SITE))
-            ok &= (head == sink) | (kind[head] == SITE)
-            tails.append(np.flatnonzero(ok))
-        link_ids = np.concatenate(tails)
-        tail = np.concatenate([links[tails[0], 0], links[tails[1], 1]])
-        head = np.concatenate([links[tails[0], 1], links[tails[1], 0]])
-        graph = coo_matrix((np.ones(len(tail)), (tail, head)), shape=(n, n)).tocsr()
-        from_source = shortest_path(graph, indices=source, unweighted=True)
-        to_sink = shortest_path(graph.T.tocsr(), indices=sink, unweighted=True)
-        hops = from_source[tail] + 1 + to_sink[head]
-        on_path = hops <= (np.inf if relay_limit is None else relay_limit + 1)
-        found[0].append(np.full(int(on_path.sum()), s))
-        found[1].append(link_ids[on_path])
-        found[2].append(tail[on_path])
-        found[3].append(head[on_path])
-    return tuple(np.concatenate(f).astype(int) if f else np.zeros(0, int) for f in found)

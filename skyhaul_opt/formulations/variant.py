@@ -1,0 +1,115 @@
+"""Which DCR program, and where its variables sit in the column vector.
+
+Shared by the matrix model, the Pyomo model (which exposes its values in the same column
+order), decoding and warm starts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from skyhaul_opt.formulations.tables import Tables
+
+
+def lambda_floor(tables: Tables) -> float:
+    """A lower bound on ``lambda`` that every valid configuration exceeds (budget variant).
+
+    With ``lambda = 0`` every capacity row holds and a route could use links that do not
+    exist, which the verifier rightly rejects, so ``lambda`` must be kept positive. Every link
+    of a valid configuration has capacity >= the threshold, and a radio carries each session at
+    most twice (in and out), so its utilization is <= ``2 sum_k T_k / threshold`` and
+    ``lambda >= threshold / (2 sum_k T_k)``; half of that is a safe floor well above solver
+    tolerances.
+    """
+    total = sum(s.demand for s in tables.sessions)
+    return 0.25 * tables.instance.profile.threshold / total
+
+
+@dataclass(frozen=True)
+class Variant:
+    """Which DCR program: fixed ``lambda`` (minimum relays) or a relay budget (max ``lambda``).
+
+    Parameters
+    ----------
+    target
+        Fixed ``lambda`` for the minimum-relay objective; ``None`` for the budget variant.
+    budget
+        Relay budget of the budget variant.
+    splittable
+        Routing as splittable flows (continuous ``x``).
+    """
+
+    target: float | None = 1.0
+    budget: int | None = None
+    splittable: bool = False
+
+    def __post_init__(self) -> None:
+        if (self.target is None) == (self.budget is None):
+            raise ValueError("give exactly one of a target lambda and a relay budget")
+
+
+@dataclass
+class ColumnLayout:
+    """Where each variable family starts in the column vector."""
+
+    z: int
+    x: int
+    g: int
+    lam: int | None
+    w: int | None
+    v: int | None
+    count: int
+    aim_app: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+    aim_link: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
+
+
+def _aim_columns(tables: Tables) -> tuple[np.ndarray, np.ndarray]:
+    """(app node, link) pairs for applications with two sessions: which neighbour they aim at."""
+    apps, links = [], []
+    ends = tables.link_ends
+    for index, app in enumerate(tables.instance.applications, start=1):
+        if len(app.directions) < 2:
+            continue
+        incident = np.flatnonzero((ends[:, 0] == index) | (ends[:, 1] == index))
+        apps += [index] * len(incident)
+        links += list(incident)
+    return np.array(apps, dtype=int), np.array(links, dtype=int)
+
+
+def layout_columns(tables: Tables, variant: Variant) -> ColumnLayout:
+    """The column layout for a variant."""
+    n_z, n_x, n_g = len(tables.yaw_node), len(tables.arc_session), len(tables.combo_link)
+    z, x, g = 0, n_z, n_z + n_x
+    cursor = g + n_g
+    lam = w = None
+    if variant.target is None:
+        lam = cursor
+        cursor += 1
+        if not variant.splittable:
+            w = cursor
+            cursor += n_x
+    aim_app, aim_link = _aim_columns(tables)
+    v = cursor if len(aim_app) else None
+    cursor += len(aim_app)
+    return ColumnLayout(z, x, g, lam, w, v, cursor, aim_app, aim_link)
+
+
+def fleet_limit(tables: Tables, variant: Variant, relay_limit: int | None) -> int | None:
+    """The most relays allowed: the fleet, the budget and any known bound, whichever is least."""
+    limits = [tables.instance.max_relays, variant.budget, relay_limit]
+    limits = [v for v in limits if v is not None]
+    return min(limits) if limits else None
+
+
+def terminals(tables: Tables) -> tuple[np.ndarray, np.ndarray]:
+    """Source and sink node of every session."""
+    app_node = {app.id: index for index, app in enumerate(tables.instance.applications, start=1)}
+    sources, sinks = [], []
+    for session in tables.sessions:
+        app = app_node[session.app]
+        upstream = session.direction == "upstream"
+        sources.append(app if upstream else 0)
+        sinks.append(0 if upstream else app)
+    return np.array(sources, dtype=int), np.array(sinks, dtype=int)

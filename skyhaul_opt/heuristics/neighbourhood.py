@@ -1,0 +1,80 @@
+"""The neighbourhood of one UAV: its neighbours' bearings, distances, far-end angles and loads.
+
+Evaluating ``min_m lambda_m`` (the worst sector's satisfaction, DESIGN §4) for many yaws at
+once is the inner loop of Solve_Orient, so it is vectorized over yaws and neighbours.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from skyhaul_opt.capacity.profile import RadioProfile
+from skyhaul_opt.geometry import serving_radio
+from skyhaul_opt.instance.model import RadioLayout
+
+
+@dataclass(frozen=True)
+class Neighbourhood:
+    """One UAV's neighbours as Solve_Orient sees them (arrays indexed by neighbour)."""
+
+    layout: RadioLayout
+    profile: RadioProfile
+    bearings: np.ndarray  # from the UAV to each neighbour
+    distances: np.ndarray
+    far_alpha: np.ndarray  # off-boresight at the neighbours' ends
+    loads: np.ndarray
+
+    def links(self, yaws: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Radio, alpha and capacity, shape ``(len(yaws), N)``."""
+        if self.layout.unlimited:
+            shape = (len(yaws), len(self.bearings))
+            radio = np.full(shape, -1)
+            alpha = np.zeros(shape)
+        else:
+            radio, alpha = serving_radio(
+                self.bearings[None, :], yaws[:, None], self.layout.offsets_array
+            )
+        capacity = self.profile.capacity(self.distances[None, :], alpha, self.far_alpha[None, :])
+        return radio, alpha, capacity
+
+    def lam(self, yaws: np.ndarray) -> np.ndarray:
+        """``min_m lambda_m`` for each yaw."""
+        radio, _, capacity = self.links(yaws)
+        return worst_sector(radio, capacity, self.loads)[0]
+
+
+def worst_sector(
+    radio: np.ndarray, capacity: np.ndarray, loads: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """``min_m lambda_m`` per row, and each neighbour's own sector lambda."""
+    with np.errstate(divide="ignore"):
+        ratio = np.where(capacity > 0, loads / np.where(capacity > 0, capacity, 1.0), np.inf)
+    own = np.empty_like(ratio)
+    for m in np.unique(radio):
+        in_sector = radio == m
+        if m < 0:  # dedicated radios: each link is its own sector
+            own = np.where(in_sector, ratio, own)
+            continue
+        total = np.where(in_sector, ratio, 0.0).sum(axis=-1, keepdims=True)
+        own = np.where(in_sector, total, own)
+    with np.errstate(divide="ignore"):
+        own_lambda = 1.0 / own
+    worst = own_lambda.min(axis=-1) if own_lambda.shape[-1] else np.full(len(radio), np.inf)
+    return worst, own_lambda
+
+
+def neighbourhood(position, layout, neighbours, far_alpha, loads, profile) -> Neighbourhood:
+    """Bearings and distances from ``position`` to each neighbour, with the other data."""
+    position = np.asarray(position, dtype=float)
+    neighbours = np.asarray(neighbours, dtype=float).reshape(-1, 2)
+    delta = neighbours - position
+    return Neighbourhood(
+        layout=layout,
+        profile=profile,
+        bearings=np.arctan2(delta[:, 1], delta[:, 0]),
+        distances=np.hypot(delta[:, 0], delta[:, 1]),
+        far_alpha=np.asarray(far_alpha, dtype=float).reshape(-1),
+        loads=np.asarray(loads, dtype=float).reshape(-1),
+    )
