@@ -207,3 +207,17 @@ def test_a_warm_started_run_stopped_by_the_time_limit_keeps_its_incumbent(paper_
     if stats["status"] == "time_limit":
         assert stats["proven_optimal"] is False
     assert verify(instance, out.configuration, 0.75).feasible
+
+
+@pytest.mark.parametrize("build", ["matrix", "pyomo"])
+def test_highs_really_receives_the_warm_start(paper_instances, capfd, build):
+    """HiGHS's own log says the MIP start is feasible, on both build paths."""
+    instance = paper_instances["exp1-far"]
+    seed = _single_relay_seed(instance)
+    settings = SolverSettings(threads=1, log=True)
+    out = solve_milp(
+        instance, 0.75, MilpOptions(grid=COARSE, seeds=(seed,), settings=settings, build=build)
+    )
+    log = capfd.readouterr().out
+    assert "MIP start solution is feasible" in log
+    assert out.statistics["objective"] == 1
