@@ -141,7 +141,7 @@ def relax(hops: FirstHops, shortest: float) -> np.ndarray | None:
             step = h - (value - target) / derivative
             inside = (step > lo) & (step < hi)
             new = np.where(inside, step, 0.5 * (lo + hi))
-            done = np.all(np.abs(new - h)[active] <= 1e-13 * h[active])
+            done = np.all(np.abs(new - h)[active] <= 1e-11 * h[active])
             h = new
             if done:
                 break
@@ -162,7 +162,7 @@ def relax(hops: FirstHops, shortest: float) -> np.ndarray | None:
         return start
     if excess(lo_t) <= 0:
         return longest
-    root = brentq(excess, lo_t, hi_t, xtol=1e-13, rtol=1e-13, maxiter=200)
+    root = brentq(excess, lo_t, hi_t, xtol=1e-10, rtol=1e-12, maxiter=200)
     h = lengths(math.exp(root))
     # the last bisection step can leave the constraint a hair above 1: step inwards
     for _ in range(1000):

@@ -1,0 +1,266 @@
+"""The angular step of SkyHaul (Alg. 1, lines 15-37): contract pairs of relays into one.
+
+Within each GS sector, and then within each pair of adjacent sectors, every pair of relays
+that carry different sessions is tried: can one relay ``l`` replace both? The contraction
+region is the intersection of one disc per neighbour of the pair, centred on the neighbour
+with radius ``max_range`` of the traffic on its link (perfect alignment assumed); the
+candidate points are the region's vertices and their centroid (the paper's Fig. "Bounding
+feasible region for contraction"). Candidates are tried closest to the sessions' applications
+first (the paper's rule); a candidate is kept when Solve_Orient finds yaws for ``l`` and all its
+neighbours that carry the traffic, which the verifier then confirms on the whole
+configuration. An accepted contraction re-routes the sessions, re-aims the neighbours and
+restarts the scan; a pair that fails is not tried again (``Con(i, j) = 0``). The step ends when
+no pair contracts.
+
+Beyond the paper, when no vertex or centroid works, ``refine=True`` (the default) also tries
+the point of the region that maximizes ``l``'s own Solve_Orient ``lambda`` (a Nelder-Mead
+search from the best candidate), which recovers contractions that the few boundary points
+miss, e.g. the single relay of the paper's experiment 1 at 360 m.
+
+References
+----------
+R. K. Sheshadri et al., "SkyHaul", section "SkyHaul Design", angular optimization.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import minimize
+
+from skyhaul_opt.heuristics.working import Working
+from skyhaul_opt.verifier import verify
+
+INSIDE_TOL = 1e-7
+
+
+@dataclass
+class ContractionStats:
+    """What the angular step did."""
+
+    pairs_tried: int = 0
+    candidates_tried: int = 0
+    contractions: int = 0
+    refined: int = 0
+
+
+def disc_vertices(centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
+    """Vertices of the intersection of discs: pairwise circle crossings inside every disc."""
+    points = []
+    for a, b in itertools.combinations(range(len(centres)), 2):
+        delta = centres[b] - centres[a]
+        gap = float(np.hypot(*delta))
+        ra, rb = radii[a], radii[b]
+        if gap == 0 or gap > ra + rb or gap < abs(ra - rb):
+            continue
+        along = (ra * ra - rb * rb + gap * gap) / (2 * gap)
+        height = math.sqrt(max(ra * ra - along * along, 0.0))
+        base = centres[a] + along * delta / gap
+        normal = np.array([-delta[1], delta[0]]) / gap
+        points += [base + height * normal, base - height * normal]
+    kept = [p for p in points if np.all(np.hypot(*(centres - p).T) <= radii + INSIDE_TOL)]
+    return np.array(kept).reshape(-1, 2)
+
+
+def contraction_points(centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
+    """The paper's candidates: the region's vertices and their centroid (empty: no region)."""
+    vertices = disc_vertices(centres, radii)
+    if len(vertices):
+        return np.vstack([vertices, vertices.mean(axis=0)])
+    # no crossing inside: the region is one whole disc (inside all others) or empty
+    for k in np.argsort(radii):
+        if np.all(np.hypot(*(centres - centres[k]).T) + radii[k] <= radii + INSIDE_TOL):
+            target = centres.mean(axis=0)
+            offset = target - centres[k]
+            norm = float(np.hypot(*offset))
+            if norm <= radii[k]:
+                return target.reshape(1, 2)
+            return (centres[k] + offset / norm * radii[k]).reshape(1, 2)
+    return np.zeros((0, 2))
+
+
+class Contractor:
+    """Runs the contraction loop on a working configuration."""
+
+    def __init__(
+        self, working: Working, target: float, sector_of_app: dict[str, int], refine: bool = True
+    ) -> None:
+        self.working = working
+        self.instance = working.instance
+        self.target = target
+        self.sector_of_app = sector_of_app
+        self.refine = refine
+        self.stats = ContractionStats()
+        self.failed: set[frozenset[str]] = set()
+
+    def sectors(self, relay: str) -> set[int]:
+        """GS sectors of the applications whose sessions use a relay."""
+        w = self.working
+        return {self.sector_of_app[w.app_of[s]] for s in w.sessions_through(relay)}
+
+    def run(self, groups: list[set[int]]) -> None:
+        """Contract within each group of sectors in turn."""
+        for group in groups:
+            while self._one_pass(group):
+                pass
+
+    def _one_pass(self, group: set[int]) -> bool:
+        w = self.working
+        relays = [r for r in w.relays if self.sectors(r) & group]
+        pairs = []
+        for i, j in itertools.combinations(sorted(relays), 2):
+            key = frozenset((i, j))
+            if key in self.failed or w.sessions_through(i) == w.sessions_through(j):
+                continue
+            gap = float(np.hypot(*(w.position[i] - w.position[j])))
+            pairs.append((gap, i, j))
+        for _, i, j in sorted(pairs):
+            self.stats.pairs_tried += 1
+            if self._try(i, j):
+                self.stats.contractions += 1
+                return True
+            self.failed.add(frozenset((i, j)))
+        return False
+
+    def _region(self, i: str, j: str):
+        w = self.working
+        around: dict[str, float] = {}
+        for node in (i, j):
+            for other, load in w.neighbours(node).items():
+                if other not in (i, j):
+                    around[other] = around.get(other, 0.0) + load
+        names = sorted(around)
+        centres = np.array([w.position[n] for n in names])
+        reach = np.asarray(
+            self.instance.profile.max_range(self.target * np.array([around[n] for n in names])),
+            dtype=float,
+        )
+        return names, centres, reach
+
+    def _candidates(self, i: str, j: str) -> tuple[np.ndarray, tuple] | None:
+        names, centres, reach = self._region(i, j)
+        if np.any(~np.isfinite(reach)):
+            return None
+        points = contraction_points(centres, reach)
+        points = np.array([p for p in points if self._clear(p, {i, j})]).reshape(-1, 2)
+        if not len(points):
+            return None
+        w = self.working
+        apps = [w.position[w.app_of[s]] for s in w.sessions_through(i) | w.sessions_through(j)]
+        apps = np.array(apps)
+        score = ((points[:, None, :] - apps[None, :, :]) ** 2).sum(axis=(1, 2))
+        return points[np.argsort(score, kind="stable")], (names, centres, reach)
+
+    def _clear(self, point: np.ndarray, removed: set[str]) -> bool:
+        """At least the safety distance from every UAV that stays."""
+        w = self.working
+        safety = self.instance.flight.safety_distance
+        return all(
+            float(np.hypot(*(point - p))) >= safety
+            for n, p in w.position.items()
+            if n not in removed
+        )
+
+    def _try(self, i: str, j: str) -> bool:
+        found = self._candidates(i, j)
+        if found is None:
+            return False
+        points, region = found
+        for point in points:
+            self.stats.candidates_tried += 1
+            if self._accept(i, j, point):
+                return True
+        if self.refine:
+            point = self._refined_point(i, j, points[0], region)
+            if point is not None and self._accept(i, j, point):
+                self.stats.refined += 1
+                return True
+        return False
+
+    def _trial(self, i: str, j: str, point: np.ndarray) -> tuple[Working, str]:
+        trial = self.working.copy()
+        new = trial.new_relay_id()
+        trial.position[new] = np.asarray(point, dtype=float)
+        trial.yaw[new] = 0.0
+        trial.relays.append(new)
+        trial.replace({i, j}, new)
+        return trial, new
+
+    def _accept(self, i: str, j: str, point: np.ndarray) -> bool:
+        trial, new = self._trial(i, j, point)
+        first = trial.orient(new, optimistic=True)
+        if first is None or first.lam < self.target - 1e-9:
+            return False
+        trial.aim_applications()
+        for other in sorted(trial.neighbours(new)):
+            trial.orient(other)
+        trial.orient(new)
+        configuration = trial.configuration()
+        if not verify(self.instance, configuration, target=self.target, fairness=False).feasible:
+            return False
+        self.working = trial
+        return True
+
+    def _refined_point(self, i: str, j: str, start: np.ndarray, region) -> np.ndarray | None:
+        """The point of the region maximizing the new relay's optimistic lambda."""
+        _names, centres, reach = region
+
+        def score(point: np.ndarray) -> float:
+            outside = np.maximum(np.hypot(*(centres - point).T) - reach, 0.0).sum()
+            if outside > 0 or not self._clear(point, {i, j}):
+                return 1.0 + outside
+            trial, new = self._trial(i, j, point)
+            result = trial.orient(new, optimistic=True)
+            return -min(result.lam, 2.0) if result is not None else 1.0
+
+        best = minimize(
+            score,
+            np.asarray(start, dtype=float),
+            method="Nelder-Mead",
+            options={"xatol": 0.05, "fatol": 1e-6, "maxiter": 300},
+        )
+        if best.fun > -(self.target - 1e-9):
+            return None
+        return np.asarray(best.x, dtype=float)
+
+
+def angular_step(
+    working: Working,
+    target: float,
+    sector_of_app: dict[str, int],
+    sector_count: int,
+    refine: bool = True,
+) -> tuple[Working, ContractionStats]:
+    """Contract within each sector, then within each pair of adjacent sectors.
+
+    Parameters
+    ----------
+    working
+        The radial step's configuration.
+    target
+        The satisfaction every session must keep.
+    sector_of_app
+        GS sector of every application (one shared value for an unlimited GS).
+    sector_count
+        Number of GS radios (1 for an unlimited GS).
+    refine
+        Also try the best point of a contraction region (beyond the paper).
+
+    Returns
+    -------
+    tuple
+        The contracted configuration and statistics.
+    """
+    contractor = Contractor(working, target, sector_of_app, refine)
+    used = sorted(set(sector_of_app.values()))
+    groups = [{m} for m in used]
+    if sector_count > 1:
+        for m in range(sector_count):
+            pair = {m, (m + 1) % sector_count}
+            if len(pair) == 2 and pair & set(used) and pair not in groups:
+                groups.append(pair)
+    contractor.run(groups)
+    return contractor.working, contractor.stats

@@ -1,0 +1,339 @@
+"""The radial step of SkyHaul (Alg. 1, lines 1-13): one relay chain per session, GS yaw search.
+
+For a GS yaw ``phi`` the applications fall into the GS sectors; in each sector Init_Deploy
+(:mod:`.init_deploy`) sizes every session's chain so that their first hops share the sector's
+GS radio, and the relaxation is rounded up to whole hops. Chains are straight for relays with
+opposite radios and zig-zag otherwise (:mod:`.zigzag`), so that relay links sit on boresights.
+The yaw is searched over ``[0, period)``: every breakpoint (an application, or the first relay
+of its chain, crossing a sector boundary or a boresight), the midpoints between them and a
+uniform grid (``yaw_step_deg``). Candidates are built and verified in order of relay count;
+the yaw with the fewest relays wins, ties going to the higher verified ``lambda``, then the
+smaller yaw. A chain the verifier rejects is repaired by adding hops to the sessions on the
+failing radios and links.
+
+References
+----------
+R. K. Sheshadri et al., "SkyHaul", section "SkyHaul Design", radial optimization.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
+from skyhaul_opt.geometry import TWO_PI, sector_boundaries, serving_radio, wrap_angle
+from skyhaul_opt.heuristics.init_deploy import FirstHops, relax
+from skyhaul_opt.heuristics.zigzag import (
+    chain_points,
+    chain_yaw,
+    first_hop_bearing,
+    half_turn,
+    hop_length,
+)
+from skyhaul_opt.instance.model import GS_ID, Application, Instance
+from skyhaul_opt.verifier import verify
+
+MAX_REPAIRS = 12
+
+
+@dataclass(frozen=True)
+class ChainPlan:
+    """One session's chain: its number of hops and on which side the first segment bends."""
+
+    hops: int
+    side: int = 1
+
+    @property
+    def relays(self) -> int:
+        """Relays on the chain."""
+        return self.hops - 1
+
+
+@dataclass
+class RadialResult:
+    """The radial step's configuration and how it was built."""
+
+    configuration: Configuration
+    gs_yaw: float
+    plans: dict[str, ChainPlan]
+    sector: dict[str, int]
+    lam: float
+    candidates: int
+
+    @property
+    def relays(self) -> int:
+        """Relays deployed."""
+        return self.configuration.relay_count
+
+
+class _Sector:
+    """The applications of one GS sector and how their first hops load its radio."""
+
+    def __init__(
+        self,
+        instance: Instance,
+        apps: list[Application],
+        boresight: float | None,
+        target: float,
+        delta: float,
+    ) -> None:
+        self.instance = instance
+        self.apps = apps
+        self.boresight = boresight  # None: every link has its own aligned GS radio
+        self.delta = delta
+        profile = instance.profile
+        self.loads = np.array([target * instance.app_load(a.id) for a in apps])
+        self.reach = np.asarray(profile.max_range(self.loads), dtype=float)
+
+    def side(self, app: Application) -> int:
+        """Bend the first segment towards the boresight (smaller GS angle)."""
+        if self.boresight is None or self.delta == 0:
+            return 1
+        plus = abs(float(wrap_angle(app.theta + self.delta - self.boresight)))
+        minus = abs(float(wrap_angle(app.theta - self.delta - self.boresight)))
+        return 1 if plus <= minus else -1
+
+    def first_hop(self, app: Application, plan: ChainPlan) -> tuple[float, float]:
+        """Length and GS off-boresight angle of a chain's first hop."""
+        if plan.hops <= 1:
+            length, bearing = app.radius, app.theta
+        else:
+            length = hop_length(app.radius, plan.hops, self.delta)
+            bearing = first_hop_bearing(app.theta, plan.hops, self.delta, plan.side)
+        alpha = 0.0 if self.boresight is None else float(wrap_angle(bearing - self.boresight))
+        return length, alpha
+
+    def shares(self, plans: list[ChainPlan]) -> np.ndarray:
+        """GS radio time each chain's first hop needs (inf where it has no link)."""
+        out = np.empty(len(plans))
+        for k, (app, plan) in enumerate(zip(self.apps, plans, strict=True)):
+            length, alpha = self.first_hop(app, plan)
+            capacity = float(self.instance.profile.capacity(length, alpha, 0.0))
+            out[k] = self.loads[k] / capacity if capacity > 0 else math.inf
+        return out
+
+    def interior_ok(self, k: int, plan: ChainPlan) -> bool:
+        """Every later hop (aligned) carries the load."""
+        if plan.hops <= 1:
+            return True
+        return hop_length(self.apps[k].radius, plan.hops, self.delta) <= self.reach[k] * (1 + 1e-12)
+
+    def plan(self) -> list[ChainPlan] | None:
+        """Hops per session: Init_Deploy's relaxation, rounded up, then repaired if needed."""
+        if not len(self.apps):
+            return []
+        if np.any(~np.isfinite(self.reach)):
+            return None
+        shortest = max(self.instance.flight.safety_distance, 1.0)
+        cos_d = math.cos(self.delta)
+        weight = np.array([a.radius / cos_d for a in self.apps])
+        longest = np.minimum(self.reach, weight)
+        plans = [ChainPlan(1, self.side(a)) for a in self.apps]
+        if self.boresight is None:
+            h = longest
+        else:
+            alphas = np.array(
+                [
+                    self.first_hop(a, ChainPlan(2, p.side))[1]
+                    for a, p in zip(self.apps, plans, strict=True)
+                ]
+            )
+            h = relax(
+                FirstHops(weight, self.loads, alphas, longest, self.instance.profile), shortest
+            )
+            if h is None:
+                return None
+        plans = [
+            ChainPlan(max(1, math.ceil(w / x - 1e-9)), p.side)
+            for w, x, p in zip(weight, h, plans, strict=True)
+        ]
+        limit = [max(2, math.ceil(a.radius / shortest)) for a in self.apps]
+        for _ in range(sum(limit)):
+            short = [k for k, p in enumerate(plans) if not self.interior_ok(k, p)]
+            shares = self.shares(plans)
+            if not short and shares.sum() <= 1.0 + 1e-12:
+                return plans
+            k = short[0] if short else int(np.argmax(shares))
+            if plans[k].hops >= limit[k]:
+                return None
+            plans[k] = ChainPlan(plans[k].hops + 1, plans[k].side)
+        return None
+
+
+def yaw_candidates(instance: Instance, step_deg: float) -> np.ndarray:
+    """GS yaws to try: breakpoints, midpoints between them, and a uniform grid."""
+    layout = instance.ground_station
+    if layout.unlimited:
+        return np.zeros(1)
+    period = layout.period
+    delta = half_turn(instance.relay_radios)
+    angles = np.concatenate([sector_boundaries(layout.offsets_array), layout.offsets_array])
+    bearings = np.array(
+        [[a.theta, a.theta + delta, a.theta - delta] for a in instance.applications]
+    ).ravel()
+    points = np.mod(bearings[:, None] - angles[None, :], period).ravel()
+    points = np.unique(np.concatenate([[0.0], points]))
+    middles = 0.5 * (points + np.append(points[1:], period))
+    grid = np.arange(0.0, period, math.radians(step_deg)) if step_deg > 0 else np.zeros(0)
+    return np.unique(np.round(np.concatenate([points, middles, grid]) % period, 12))
+
+
+def sectors_at(instance: Instance, yaw: float) -> dict[str, int]:
+    """GS radio serving each application at this GS yaw (-1: its own, unlimited)."""
+    layout = instance.ground_station
+    if layout.unlimited:
+        return {a.id: -1 for a in instance.applications}
+    radio, _ = serving_radio(
+        np.array([a.theta for a in instance.applications]), yaw, layout.offsets_array
+    )
+    return {a.id: int(r) for a, r in zip(instance.applications, radio, strict=True)}
+
+
+def plan_at(instance: Instance, yaw: float, target: float) -> tuple[dict, dict] | None:
+    """Chain plans of all sessions at one GS yaw, or ``None`` when a sector cannot be served."""
+    delta = half_turn(instance.relay_radios)
+    sector = sectors_at(instance, yaw)
+    layout = instance.ground_station
+    plans: dict[str, ChainPlan] = {}
+    groups: dict[int, list[Application]] = {}
+    for app in instance.applications:
+        groups.setdefault(sector[app.id], []).append(app)
+    for radio, apps in sorted(groups.items()):
+        if radio < 0:
+            for app in apps:  # unlimited GS: every chain on its own aligned radio
+                single = _Sector(instance, [app], None, target, delta).plan()
+                if single is None:
+                    return None
+                plans[app.id] = single[0]
+            continue
+        boresight = yaw + float(layout.offsets_array[radio])
+        found = _Sector(instance, apps, boresight, target, delta).plan()
+        if found is None:
+            return None
+        plans.update({a.id: p for a, p in zip(apps, found, strict=True)})
+    return plans, sector
+
+
+def build_chains(instance: Instance, gs_yaw: float, plans: dict[str, ChainPlan]) -> Configuration:
+    """The configuration of one relay chain per application (shared by its sessions)."""
+    delta = half_turn(instance.relay_radios)
+    layout = instance.relay_radios
+    relays: list[NodePose] = []
+    chain_of: dict[str, list[str]] = {}
+    for app in instance.applications:
+        plan = plans[app.id]
+        points = chain_points(np.zeros(2), app.position, plan.hops, delta, plan.side)
+        nodes = [np.zeros(2), *points, app.position]
+        ids = []
+        for k, point in enumerate(points, start=1):
+            before, after = nodes[k - 1], nodes[k + 1]
+            yaw = chain_yaw(
+                layout,
+                math.atan2(before[1] - point[1], before[0] - point[0]),
+                math.atan2(after[1] - point[1], after[0] - point[0]),
+            )
+            rid = f"R{len(relays) + 1}"
+            relays.append(NodePose(rid, float(point[0]), float(point[1]), yaw))
+            ids.append(rid)
+        chain_of[app.id] = ids
+    apps = []
+    positions = {r.id: (r.x, r.y) for r in relays}
+    for app in instance.applications:
+        ids = chain_of[app.id]
+        tx, ty = positions[ids[-1]] if ids else (0.0, 0.0)
+        apps.append(NodePose(app.id, app.x, app.y, math.atan2(ty - app.y, tx - app.x)))
+    routes = {}
+    for session in instance.sessions:
+        path = [session.app, *reversed(chain_of[session.app]), GS_ID]
+        if session.direction == "downstream":
+            path.reverse()
+        routes[session.id] = (PathShare(tuple(path), 1.0),)
+    return Configuration(
+        NodePose(GS_ID, 0.0, 0.0, gs_yaw % TWO_PI), tuple(relays), tuple(apps), routes
+    )
+
+
+def _failing_apps(instance: Instance, configuration: Configuration, report) -> set[str]:
+    """Applications whose routes cross a link without capacity or an overloaded radio."""
+    bad_links = {frozenset((link.u, link.v)) for link in report.links if link.capacity <= 0}
+    for radio in report.radios:
+        if radio.overloaded:
+            bad_links.update(frozenset(edge) for edge in radio.links)
+    failing = set()
+    session_app = {s.id: s.app for s in instance.sessions}
+    for sid, shares in configuration.routes.items():
+        for share in shares:
+            if any(
+                frozenset(e) in bad_links for e in zip(share.path, share.path[1:], strict=False)
+            ):
+                failing.add(session_app[sid])
+    return failing
+
+
+def realize(instance: Instance, yaw: float, plans: dict[str, ChainPlan], target: float):
+    """Build and verify; repair by adding hops. Returns (configuration, plans, report) or None."""
+    plans = dict(plans)
+    for _ in range(MAX_REPAIRS):
+        configuration = build_chains(instance, yaw, plans)
+        report = verify(instance, configuration, target=target, fairness=False)
+        if report.feasible:
+            return configuration, plans, report
+        failing = _failing_apps(instance, configuration, report)
+        if not failing:
+            return None  # not a capacity problem (e.g. separation): cannot repair by hops
+        for app in sorted(failing):
+            plans[app] = ChainPlan(plans[app].hops + 1, plans[app].side)
+    return None
+
+
+def radial_step(instance: Instance, target: float = 1.0, yaw_step_deg: float = 1.0):
+    """Run the radial step.
+
+    Parameters
+    ----------
+    instance
+        The instance.
+    target
+        The satisfaction every session must reach.
+    yaw_step_deg
+        Spacing of the uniform part of the GS yaw search (degrees).
+
+    Returns
+    -------
+    RadialResult or None
+        ``None`` when no GS yaw gives a verified configuration.
+    """
+    candidates = []
+    for yaw in yaw_candidates(instance, yaw_step_deg):
+        planned = plan_at(instance, float(yaw), target)
+        if planned is None:
+            continue
+        plans, sector = planned
+        candidates.append((sum(p.relays for p in plans.values()), float(yaw), plans, sector))
+    candidates.sort(key=lambda c: (c[0], c[1]))
+    best = None
+    for count, yaw, plans, sector in candidates:
+        if best is not None and count > best[0]:
+            break
+        realized = realize(instance, yaw, plans, target)
+        if realized is None:
+            continue
+        configuration, final_plans, report = realized
+        key = (configuration.relay_count, -report.lam, yaw)
+        if best is None or key < best[1]:
+            best = (
+                configuration.relay_count,
+                key,
+                configuration,
+                yaw,
+                final_plans,
+                sector,
+                report.lam,
+            )
+    if best is None:
+        return None
+    _, _, configuration, yaw, plans, sector, lam = best
+    return RadialResult(configuration, yaw, plans, sector, lam, len(candidates))

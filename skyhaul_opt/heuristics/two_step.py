@@ -1,0 +1,135 @@
+"""SkyHaul's two-step heuristic (Alg. 1): radial, then angular; and Air-Part (radial only).
+
+``two-step`` runs the radial step (:mod:`.radial`) and contracts relays across sessions
+(:mod:`.contraction`). ``air-part`` is the radial step alone, the paper's baseline. With a relay
+budget both maximize ``lambda`` instead: a bisection on the target ``lambda`` keeps the
+highest one whose configuration fits the budget.
+
+References
+----------
+R. K. Sheshadri et al., "SkyHaul", Alg. 1 "Joint Deployment, Connectivity and Routing", and
+section "Large Scale Simulations" (Air-Part).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+from skyhaul_opt.configuration.model import Configuration, SolverOutput
+from skyhaul_opt.errors import NoSolutionError
+from skyhaul_opt.heuristics.contraction import angular_step
+from skyhaul_opt.heuristics.radial import radial_step
+from skyhaul_opt.heuristics.working import Working
+from skyhaul_opt.instance.model import Instance
+
+BUDGET_TOLERANCE = 1e-4
+
+
+def _two_step(
+    instance: Instance, target: float, yaw_step_deg: float, contract: bool, refine: bool
+) -> tuple[Configuration, dict] | None:
+    begin = time.perf_counter()
+    radial = radial_step(instance, target, yaw_step_deg)
+    if radial is None:
+        return None
+    statistics = {
+        "radial_relays": radial.relays,
+        "radial_seconds": time.perf_counter() - begin,
+        "gs_yaw_candidates": radial.candidates,
+    }
+    configuration = radial.configuration
+    if contract:
+        begin = time.perf_counter()
+        count = instance.ground_station.count or 1
+        working, stats = angular_step(
+            Working(instance, configuration), target, radial.sector, count, refine
+        )
+        configuration = working.configuration()
+        statistics.update(
+            angular_seconds=time.perf_counter() - begin,
+            contractions=stats.contractions,
+            pairs_tried=stats.pairs_tried,
+            candidates_tried=stats.candidates_tried,
+            refined_contractions=stats.refined,
+        )
+    return configuration, statistics
+
+
+def _with_budget(instance: Instance, budget: int, run: Callable) -> tuple[Configuration, dict]:
+    """The highest target lambda whose configuration uses at most ``budget`` relays."""
+    best = None
+    low, high = 0.0, 1.0
+    found = run(1.0)
+    if found is not None and found[0].relay_count <= budget:
+        return found[0], {**found[1], "budget_lambda": 1.0}
+    while high - low > BUDGET_TOLERANCE:
+        middle = 0.5 * (low + high)
+        found = run(middle)
+        if found is not None and found[0].relay_count <= budget:
+            low, best = middle, (found[0], {**found[1], "budget_lambda": middle})
+        else:
+            high = middle
+    if best is None:
+        raise NoSolutionError(
+            f"{instance.source}: no configuration with at most {budget} relays carries traffic"
+        )
+    return best
+
+
+def solve_two_step(
+    instance: Instance,
+    target_lambda: float = 1.0,
+    budget: int | None = None,
+    yaw_step_deg: float = 1.0,
+    contract: bool = True,
+    refine: bool = True,
+) -> SolverOutput:
+    """Run SkyHaul's two-step heuristic (or, with ``contract=False``, Air-Part).
+
+    Parameters
+    ----------
+    instance
+        The instance.
+    target_lambda
+        The satisfaction every session must reach (minimum-relay objective).
+    budget
+        Maximize ``lambda`` with at most this many relays instead.
+    yaw_step_deg
+        Spacing of the uniform part of the GS yaw search.
+    contract
+        Run the angular step (``False`` gives Air-Part).
+    refine
+        Let the angular step also try the best point of a contraction region.
+
+    Returns
+    -------
+    SolverOutput
+        The configuration, its parameters and statistics.
+
+    Raises
+    ------
+    NoSolutionError
+        When no GS yaw gives a configuration that the verifier accepts.
+    """
+    parameters = {
+        "yaw_step_deg": yaw_step_deg,
+        "contract": contract,
+        "refine": refine,
+        "budget": budget,
+    }
+
+    def run(target: float):
+        return _two_step(instance, target, yaw_step_deg, contract, refine)
+
+    if budget is not None:
+        configuration, statistics = _with_budget(instance, budget, run)
+        return SolverOutput(configuration, parameters, statistics)
+    found = run(target_lambda)
+    if found is None:
+        name = "two-step" if contract else "air-part"
+        raise NoSolutionError(
+            f"{instance.source}: {name}: no GS yaw gives chains that reach lambda {target_lambda:g}"
+        )
+    configuration, statistics = found
+    return SolverOutput(configuration, parameters, statistics)

@@ -1,0 +1,160 @@
+"""A mutable configuration for heuristics that edit one relay at a time.
+
+It keeps positions, yaws and one path per session, answers who neighbours whom and with what
+load, re-aims applications and re-runs Solve_Orient at single nodes, and converts to and from
+:class:`~skyhaul_opt.configuration.model.Configuration`.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import math
+
+import numpy as np
+
+from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
+from skyhaul_opt.geometry import serving_radio
+from skyhaul_opt.heuristics.solve_orient import Orientation, solve_orient
+from skyhaul_opt.instance.model import APP_RADIOS, GS_ID, Instance, RadioLayout
+
+
+class Working:
+    """Positions, yaws and routes under construction."""
+
+    def __init__(self, instance: Instance, configuration: Configuration) -> None:
+        self.instance = instance
+        self.position = {
+            n.id: np.array([n.x, n.y], dtype=float) for n in configuration.nodes.values()
+        }
+        self.yaw = {n.id: n.yaw for n in configuration.nodes.values()}
+        self.relays = [r.id for r in configuration.relays]
+        self.routes = {sid: list(configuration.path(sid)) for sid in configuration.routes}
+        self.demand = {s.id: s.demand for s in instance.sessions}
+        self.app_of = {s.id: s.app for s in instance.sessions}
+        self._counter = len(self.relays)
+
+    def copy(self) -> Working:
+        """An independent copy."""
+        return copy.deepcopy(self)
+
+    # --- structure -------------------------------------------------------------------
+    def layout(self, node: str) -> RadioLayout:
+        """The radio layout of a node."""
+        if node == GS_ID:
+            return self.instance.ground_station
+        if node in self.instance.application_index:
+            return APP_RADIOS
+        return self.instance.relay_radios
+
+    def loads(self) -> dict[frozenset[str], float]:
+        """Load of every undirected link."""
+        found: dict[frozenset[str], float] = {}
+        for sid, path in self.routes.items():
+            for u, v in itertools.pairwise(path):
+                key = frozenset((u, v))
+                found[key] = found.get(key, 0.0) + self.demand[sid]
+        return found
+
+    def neighbours(self, node: str) -> dict[str, float]:
+        """Neighbours of a node and the load on the link to each."""
+        found: dict[str, float] = {}
+        for sid, path in self.routes.items():
+            for u, v in itertools.pairwise(path):
+                if node in (u, v):
+                    other = v if u == node else u
+                    found[other] = found.get(other, 0.0) + self.demand[sid]
+        return found
+
+    def sessions_through(self, node: str) -> frozenset[str]:
+        """Sessions whose path visits a node."""
+        return frozenset(sid for sid, path in self.routes.items() if node in path)
+
+    def new_relay_id(self) -> str:
+        """A relay id not used yet."""
+        while True:
+            self._counter += 1
+            rid = f"R{self._counter}"
+            if rid not in self.position:
+                return rid
+
+    # --- edits -----------------------------------------------------------------------
+    def replace(self, old: set[str], new: str) -> None:
+        """Route every session through ``new`` instead of any node of ``old``; cut loops."""
+        for sid, path in self.routes.items():
+            path = [new if n in old else n for n in path]
+            simple: list[str] = []
+            for node in path:
+                if node in simple:
+                    simple = simple[: simple.index(node) + 1]
+                else:
+                    simple.append(node)
+            self.routes[sid] = simple
+        used = {n for path in self.routes.values() for n in path}
+        for node in list(self.relays):
+            if node not in used:
+                self.relays.remove(node)
+                del self.position[node], self.yaw[node]
+
+    def aim_applications(self) -> None:
+        """Every application aims at its neighbour."""
+        for app in self.instance.applications:
+            around = sorted(self.neighbours(app.id))
+            if around:
+                delta = self.position[around[0]] - self.position[app.id]
+                self.yaw[app.id] = math.atan2(delta[1], delta[0])
+
+    def far_angles(self, node: str, around: list[str], optimistic: bool = False) -> np.ndarray:
+        """Off-boresight angle at each neighbour's end of its link to ``node``."""
+        if optimistic:
+            return np.zeros(len(around))
+        out = []
+        for other in around:
+            layout = self.layout(other)
+            if layout.unlimited or other in self.instance.application_index:
+                out.append(0.0)  # applications are re-aimed at their neighbour
+                continue
+            delta = self.position[node] - self.position[other]
+            _, alpha = serving_radio(
+                math.atan2(delta[1], delta[0]), self.yaw[other], layout.offsets_array
+            )
+            out.append(float(alpha))
+        return np.array(out)
+
+    def orient(self, node: str, optimistic: bool = False) -> Orientation | None:
+        """Solve_Orient at one relay or the GS (its new yaw is stored); None for others."""
+        layout = self.layout(node)
+        if node in self.instance.application_index or layout.unlimited:
+            return None
+        around = self.neighbours(node)
+        names = sorted(around)
+        result = solve_orient(
+            self.position[node],
+            layout,
+            np.array([self.position[n] for n in names]),
+            self.far_angles(node, names, optimistic),
+            np.array([around[n] for n in names]),
+            self.instance.profile,
+        )
+        self.yaw[node] = result.yaw
+        return result
+
+    # --- conversion ------------------------------------------------------------------
+    def configuration(self) -> Configuration:
+        """The configuration (relays renumbered R1.. in order of first use on the routes)."""
+        order: list[str] = []
+        for session in self.instance.sessions:
+            for node in self.routes[session.id]:
+                if node in self.relays and node not in order:
+                    order.append(node)
+        rename = {old: f"R{k}" for k, old in enumerate(order, start=1)}
+        relays = tuple(
+            NodePose(rename[r], float(self.position[r][0]), float(self.position[r][1]), self.yaw[r])
+            for r in order
+        )
+        apps = tuple(NodePose(a.id, a.x, a.y, self.yaw[a.id]) for a in self.instance.applications)
+        routes = {
+            sid: (PathShare(tuple(rename.get(n, n) for n in path), 1.0),)
+            for sid, path in self.routes.items()
+        }
+        return Configuration(NodePose(GS_ID, 0.0, 0.0, self.yaw[GS_ID]), relays, apps, routes)
