@@ -31,7 +31,7 @@ def test_a_solver_output_the_verifier_rejects_is_never_returned(paper_instances,
         )
         return SolverOutput(config)
 
-    fake = methods.Method("broken", "test", broken, fixed_budget=True)
+    fake = methods.Method("broken", "test", broken, measures_lambda=True)
     monkeypatch.setitem(methods.METHODS, "broken", fake)
     with pytest.raises(NoSolutionError, match="R9, which is not deployed"):
         solve(paper_instances["exp1-near"], "broken")
@@ -50,7 +50,9 @@ def test_infeasible_sessions_stop_before_the_solver(base_document, monkeypatch):
     monkeypatch.setitem(
         methods.METHODS,
         "min-drone",
-        methods.Method("min-drone", "x", lambda i, t: pytest.fail("solver ran"), fixed_budget=True),
+        methods.Method(
+            "min-drone", "x", lambda i, t: pytest.fail("solver ran"), measures_lambda=True
+        ),
     )
     with pytest.raises(InfeasibleInstanceError, match="session APP1"):
         solve(instance, "min-drone")

@@ -15,12 +15,29 @@ GRID_DEFAULTS = GridParameters()
 
 def add_method_arguments(parser: argparse.ArgumentParser) -> None:
     """Options for the MILP methods (grid, solver, variants)."""
-    general = parser.add_argument_group("objective")
+    general = parser.add_argument_group("objective and heuristics")
     general.add_argument(
         "--budget",
         type=int,
         default=None,
-        help="maximize lambda with at most this many relays (instead of minimizing relays)",
+        help="maximize lambda with at most this many relays (two-step, air-part, milp)",
+    )
+    general.add_argument(
+        "--yaw-step",
+        type=float,
+        default=1.0,
+        help="uniform part of the GS yaw search, deg (two-step, air-part, maxcap; default 1)",
+    )
+    general.add_argument(
+        "--no-refine",
+        action="store_true",
+        help="contract only at the paper's candidate points (two-step)",
+    )
+    general.add_argument(
+        "--max-hop",
+        type=float,
+        default=None,
+        help="longest link of steiner-mst, m (default: the aligned range at the threshold)",
     )
     grid = parser.add_argument_group("grid (milp, milp-steiner)")
     grid.add_argument("--grid", choices=("polar", "square"), default=GRID_DEFAULTS.kind)
@@ -135,17 +152,73 @@ def _settings(args: argparse.Namespace) -> SolverSettings:
     return SolverSettings(args.time_limit, args.mip_gap, args.threads, log=not args.quiet)
 
 
-def _used_milp_only(args: argparse.Namespace) -> list[str]:
-    defaults = {
-        "budget": None,
-        "splittable": False,
-        "write_model": None,
-        "seed": [],
-        "relay_limit": None,
-        "build": "matrix",
-        "solver": "highs",
+# Options each method accepts, beyond --target-lambda and --quiet.
+HEURISTIC_OPTIONS = {
+    "min-drone": set(),
+    "two-step": {"budget", "yaw_step", "no_refine"},
+    "air-part": {"budget", "yaw_step"},
+    "maxcap": {"yaw_step"},
+    "steiner-mst": {"max_hop"},
+}
+DEFAULTS = {
+    "budget": None,
+    "yaw_step": 1.0,
+    "no_refine": False,
+    "max_hop": None,
+    "splittable": False,
+    "write_model": None,
+    "seed": [],
+    "relay_limit": None,
+    "build": "matrix",
+    "solver": "highs",
+    "time_limit": None,
+    "mip_gap": None,
+    "threads": None,
+    "no_auto_seed": False,
+    "grid": GRID_DEFAULTS.kind,
+    "ring_step": GRID_DEFAULTS.ring_step_m,
+    "angle_step": GRID_DEFAULTS.angle_step_deg,
+    "square_step": GRID_DEFAULTS.square_step_m,
+    "segment_step": GRID_DEFAULTS.segment_step_m,
+    "corridor": GRID_DEFAULTS.corridor_m,
+    "yaws": GRID_DEFAULTS.yaw_count,
+}
+GRID_OPTIONS = {
+    "grid",
+    "ring_step",
+    "angle_step",
+    "square_step",
+    "segment_step",
+    "corridor",
+    "yaws",
+}
+SOLVER_OPTIONS = {"time_limit", "mip_gap", "threads"}
+MILP_OPTIONS = (
+    GRID_OPTIONS
+    | SOLVER_OPTIONS
+    | {
+        "budget",
+        "splittable",
+        "write_model",
+        "seed",
+        "relay_limit",
+        "build",
+        "solver",
+        "no_auto_seed",
     }
-    return [f"--{k.replace('_', '-')}" for k, v in defaults.items() if getattr(args, k) != v]
+)
+ACCEPTED = {
+    **HEURISTIC_OPTIONS,
+    "milp": MILP_OPTIONS,
+    "milp-steiner": GRID_OPTIONS | SOLVER_OPTIONS,
+}
+
+
+def _refuse_foreign(args: argparse.Namespace) -> None:
+    for name, default in DEFAULTS.items():
+        if getattr(args, name) != default and name not in ACCEPTED[args.method]:
+            option = f"--{name.replace('_', '-')}"
+            raise InputError("<argument>", option, f"does not apply to --method {args.method}")
 
 
 def method_options(args: argparse.Namespace, auto_seeds) -> dict[str, Any]:
@@ -156,9 +229,19 @@ def method_options(args: argparse.Namespace, auto_seeds) -> dict[str, Any]:
     args
         Parsed command line.
     auto_seeds
-        ``auto_seeds(instance)`` returning seed configurations (called for ``milp`` unless
+        ``auto_seeds()`` returning seed configurations (called for ``milp`` unless
         ``--no-auto-seed``).
+
+    Raises
+    ------
+    InputError
+        For an option the chosen method does not take, or a bad value.
     """
+    _refuse_foreign(args)
+    if args.yaw_step < 0:
+        raise InputError("<argument>", "--yaw-step", f"must be >= 0, got {args.yaw_step}")
+    if args.budget is not None and args.budget < 0:
+        raise InputError("<argument>", "--budget", f"must be >= 0, got {args.budget}")
     if args.method == "milp":
         seeds = tuple(read_solution(path).configuration for path in args.seed)
         if not args.no_auto_seed:
@@ -175,12 +258,15 @@ def method_options(args: argparse.Namespace, auto_seeds) -> dict[str, Any]:
             "relay_limit": args.relay_limit,
             "report": None if args.quiet else print,
         }
-    extra = _used_milp_only(args)
     if args.method == "milp-steiner":
-        extra = [e for e in extra if e not in ("--solver",)] if args.solver == "highs" else extra
-        if extra:
-            raise InputError("<argument>", extra[0], "applies to --method milp only")
         return {"grid": _grid(args), "settings": _settings(args)}
-    if extra:
-        raise InputError("<argument>", extra[0], f"does not apply to --method {args.method}")
-    return {}
+    options: dict[str, Any] = {}
+    if args.method in ("two-step", "air-part"):
+        options.update(budget=args.budget, yaw_step_deg=args.yaw_step)
+    if args.method == "two-step":
+        options["refine"] = not args.no_refine
+    if args.method == "maxcap":
+        options["yaw_step_deg"] = args.yaw_step
+    if args.method == "steiner-mst":
+        options["max_hop_m"] = args.max_hop
+    return options

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 
 from skyhaul_opt.cli.method_options import add_method_arguments, method_options
 from skyhaul_opt.configuration.files import write_solution
+from skyhaul_opt.errors import SkyhaulError
 from skyhaul_opt.heuristics.min_drone import solve_min_drone
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.methods import DEFAULT_METHOD, METHODS
@@ -39,9 +41,15 @@ def register(commands: argparse._SubParsersAction) -> None:
     parser.set_defaults(run=run)
 
 
-def _auto_seeds(instance):
-    """Configurations the MILP is seeded with: the built-in heuristics' (cheap) solutions."""
-    return [solve_min_drone(instance).configuration]
+def _auto_seeds(instance, target_lambda):
+    """Configurations the MILP is seeded with: MinDrone's and the two-step heuristic's."""
+    from skyhaul_opt.heuristics.two_step import solve_two_step
+
+    seeds = [solve_min_drone(instance).configuration]
+    # without a heuristic configuration at this target the MILP decides alone
+    with contextlib.suppress(SkyhaulError):
+        seeds.append(solve_two_step(instance, target_lambda).configuration)
+    return seeds
 
 
 def _milp_lines(statistics: dict) -> list[str]:
@@ -74,7 +82,8 @@ def _milp_lines(statistics: dict) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     """Solve, print the summary, write the solution."""
     instance = read_instance(args.instance)
-    options = method_options(args, lambda: _auto_seeds(instance))
+    target = 1.0 if args.target_lambda is None else args.target_lambda
+    options = method_options(args, lambda: _auto_seeds(instance, target))
     solution, report = solve(
         instance, args.method, target_lambda=args.target_lambda, options=options
     )

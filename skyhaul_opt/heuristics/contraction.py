@@ -14,8 +14,10 @@ no pair contracts.
 
 Beyond the paper, when no vertex or centroid works, ``refine=True`` (the default) also tries
 the point of the region that maximizes ``l``'s own Solve_Orient ``lambda`` (a Nelder-Mead
-search from the best candidate), which recovers contractions that the few boundary points
-miss, e.g. the single relay of the paper's experiment 1 at 360 m.
+search from the best of the candidates and a 5 x 5 probe of the region's bounding box, when
+that point reaches 70 % of the target), which
+recovers contractions that the few boundary points miss, e.g. the single relay of the paper's
+experiment 1 at 360 m.
 
 References
 ----------
@@ -31,10 +33,18 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize
 
+from skyhaul_opt.heuristics.solve_orient import orientation_lambda, solve_orient
 from skyhaul_opt.heuristics.working import Working
 from skyhaul_opt.verifier import verify
 
 INSIDE_TOL = 1e-7
+# refine a region only when its best probe point already reaches this share of the target
+REFINE_FROM = 0.7
+REFINE_STEPS = 80
+PROBE = 5  # probe points per axis
+REFINE_YAWS = 72
+# candidates whose coarse-grid lambda is below this share of the target are skipped
+SCREEN = 0.85
 
 
 @dataclass
@@ -134,14 +144,36 @@ class Contractor:
                     around[other] = around.get(other, 0.0) + load
         names = sorted(around)
         centres = np.array([w.position[n] for n in names])
-        reach = np.asarray(
-            self.instance.profile.max_range(self.target * np.array([around[n] for n in names])),
-            dtype=float,
+        loads = np.array([around[n] for n in names])
+        reach = np.asarray(self.instance.profile.max_range(self.target * loads), dtype=float)
+        return names, centres, reach, loads
+
+    def _coarse(self, point: np.ndarray, region) -> float:
+        """The optimistic lambda on a coarse yaw grid (a quick estimate from below)."""
+        _, centres, _, loads = region
+        layout = self.instance.relay_radios
+        yaws = np.linspace(0.0, layout.period, REFINE_YAWS, endpoint=False)
+        lam = orientation_lambda(
+            yaws, point, layout, centres, np.zeros(len(centres)), loads, self.instance.profile
         )
-        return names, centres, reach
+        return float(lam.max())
+
+    def _optimistic(self, point: np.ndarray, region) -> float:
+        """Solve_Orient lambda of a relay at ``point`` if its neighbours aimed back at it."""
+        _, centres, _, loads = region
+        result = solve_orient(
+            point,
+            self.instance.relay_radios,
+            centres,
+            np.zeros(len(centres)),
+            loads,
+            self.instance.profile,
+        )
+        return float(result.lam)
 
     def _candidates(self, i: str, j: str) -> tuple[np.ndarray, tuple] | None:
-        names, centres, reach = self._region(i, j)
+        region = self._region(i, j)
+        _, centres, reach, _ = region
         if np.any(~np.isfinite(reach)):
             return None
         points = contraction_points(centres, reach)
@@ -152,7 +184,7 @@ class Contractor:
         apps = [w.position[w.app_of[s]] for s in w.sessions_through(i) | w.sessions_through(j)]
         apps = np.array(apps)
         score = ((points[:, None, :] - apps[None, :, :]) ** 2).sum(axis=(1, 2))
-        return points[np.argsort(score, kind="stable")], (names, centres, reach)
+        return points[np.argsort(score, kind="stable")], region
 
     def _clear(self, point: np.ndarray, removed: set[str]) -> bool:
         """At least the safety distance from every UAV that stays."""
@@ -169,16 +201,40 @@ class Contractor:
         if found is None:
             return False
         points, region = found
+        best_point, best_lam = points[0], -1.0
         for point in points:
             self.stats.candidates_tried += 1
-            if self._accept(i, j, point):
+            coarse = self._coarse(point, region)
+            if coarse > best_lam:
+                best_point, best_lam = point, coarse
+            if coarse < SCREEN * self.target:
+                continue  # clearly short of the target even at the best grid yaw
+            lam = self._optimistic(point, region)
+            if lam >= self.target - 1e-9 and self._accept(i, j, point):
                 return True
         if self.refine:
-            point = self._refined_point(i, j, points[0], region)
-            if point is not None and self._accept(i, j, point):
-                self.stats.refined += 1
-                return True
+            best_point, best_lam = self._probe(i, j, points, region, best_point, best_lam)
+            if best_lam >= REFINE_FROM * self.target:
+                point = self._refined_point(i, j, best_point, region)
+                if point is not None and self._accept(i, j, point):
+                    self.stats.refined += 1
+                    return True
         return False
+
+    def _probe(self, i, j, points, region, best_point, best_lam):
+        """A small grid over the region's bounding box: a better start for the refinement."""
+        _, centres, reach, _ = region
+        low, high = points.min(axis=0), points.max(axis=0)
+        for x in np.linspace(low[0], high[0], PROBE):
+            for y in np.linspace(low[1], high[1], PROBE):
+                point = np.array([x, y])
+                inside = np.all(np.hypot(*(centres - point).T) <= reach + INSIDE_TOL)
+                if not inside or not self._clear(point, {i, j}):
+                    continue
+                coarse = self._coarse(point, region)
+                if coarse > best_lam:
+                    best_point, best_lam = point, coarse
+        return best_point, best_lam
 
     def _trial(self, i: str, j: str, point: np.ndarray) -> tuple[Working, str]:
         trial = self.working.copy()
@@ -191,9 +247,7 @@ class Contractor:
 
     def _accept(self, i: str, j: str, point: np.ndarray) -> bool:
         trial, new = self._trial(i, j, point)
-        first = trial.orient(new, optimistic=True)
-        if first is None or first.lam < self.target - 1e-9:
-            return False
+        trial.orient(new, optimistic=True)
         trial.aim_applications()
         for other in sorted(trial.neighbours(new)):
             trial.orient(other)
@@ -206,25 +260,32 @@ class Contractor:
 
     def _refined_point(self, i: str, j: str, start: np.ndarray, region) -> np.ndarray | None:
         """The point of the region maximizing the new relay's optimistic lambda."""
-        _names, centres, reach = region
+        _, centres, reach, _ = region
+
+        _, _, _, loads = region
+        layout = self.instance.relay_radios
+        yaws = np.linspace(0.0, layout.period, REFINE_YAWS, endpoint=False)
 
         def score(point: np.ndarray) -> float:
             outside = np.maximum(np.hypot(*(centres - point).T) - reach, 0.0).sum()
             if outside > 0 or not self._clear(point, {i, j}):
                 return 1.0 + outside
-            trial, new = self._trial(i, j, point)
-            result = trial.orient(new, optimistic=True)
-            return -min(result.lam, 2.0) if result is not None else 1.0
+            # a coarse yaw grid guides the search; the point found is then checked exactly
+            lam = orientation_lambda(
+                yaws, point, layout, centres, np.zeros(len(centres)), loads, self.instance.profile
+            )
+            return -min(float(lam.max()), 2.0)
 
         best = minimize(
             score,
             np.asarray(start, dtype=float),
             method="Nelder-Mead",
-            options={"xatol": 0.05, "fatol": 1e-6, "maxiter": 300},
+            options={"xatol": 1.0, "fatol": 1e-4, "maxiter": REFINE_STEPS},
         )
-        if best.fun > -(self.target - 1e-9):
+        point = np.asarray(best.x, dtype=float)
+        if best.fun >= 1.0 or self._optimistic(point, region) < self.target - 1e-9:
             return None
-        return np.asarray(best.x, dtype=float)
+        return point
 
 
 def angular_step(

@@ -69,8 +69,8 @@ class RadialResult:
         return self.configuration.relay_count
 
 
-class _Sector:
-    """The applications of one GS sector and how their first hops load its radio."""
+class SectorPlanner:
+    """Chains for the applications of one GS sector, whose first hops share its radio."""
 
     def __init__(
         self,
@@ -204,13 +204,13 @@ def plan_at(instance: Instance, yaw: float, target: float) -> tuple[dict, dict] 
     for radio, apps in sorted(groups.items()):
         if radio < 0:
             for app in apps:  # unlimited GS: every chain on its own aligned radio
-                single = _Sector(instance, [app], None, target, delta).plan()
+                single = SectorPlanner(instance, [app], None, target, delta).plan()
                 if single is None:
                     return None
                 plans[app.id] = single[0]
             continue
         boresight = yaw + float(layout.offsets_array[radio])
-        found = _Sector(instance, apps, boresight, target, delta).plan()
+        found = SectorPlanner(instance, apps, boresight, target, delta).plan()
         if found is None:
             return None
         plans.update({a.id: p for a, p in zip(apps, found, strict=True)})
@@ -273,19 +273,51 @@ def _failing_apps(instance: Instance, configuration: Configuration, report) -> s
     return failing
 
 
+def _crowded_apps(instance: Instance, configuration: Configuration) -> set[str]:
+    """Applications whose chain has a relay too close to a relay of an earlier chain."""
+    owner = {}
+    for session in instance.sessions:
+        for node in configuration.path(session.id):
+            owner.setdefault(node, session.app)
+    relays = configuration.relays
+    points = np.array([[r.x, r.y] for r in relays]).reshape(-1, 2)
+    order = {a.id: k for k, a in enumerate(instance.applications)}
+    crowded = set()
+    for a in range(len(relays)):
+        gaps = np.hypot(*(points[a + 1 :] - points[a]).T)
+        for b in np.flatnonzero(gaps < instance.flight.safety_distance) + a + 1:
+            first, second = owner[relays[a].id], owner[relays[int(b)].id]
+            crowded.add(max(first, second, key=order.__getitem__))
+    return crowded
+
+
 def realize(instance: Instance, yaw: float, plans: dict[str, ChainPlan], target: float):
-    """Build and verify; repair by adding hops. Returns (configuration, plans, report) or None."""
+    """Build and verify, repairing: returns (configuration, plans, report) or None.
+
+    Sessions on failing radios or links get a hop more; a chain whose relay crowds another
+    chain's bends to its other side, or takes a hop more if it already did.
+    """
     plans = dict(plans)
+    flipped: set[str] = set()
+    delta = half_turn(instance.relay_radios)
     for _ in range(MAX_REPAIRS):
         configuration = build_chains(instance, yaw, plans)
         report = verify(instance, configuration, target=target, fairness=False)
         if report.feasible:
             return configuration, plans, report
         failing = _failing_apps(instance, configuration, report)
-        if not failing:
-            return None  # not a capacity problem (e.g. separation): cannot repair by hops
+        crowded = _crowded_apps(instance, configuration)
+        if not failing and not crowded:
+            return None  # nothing that more hops or another bend can fix
         for app in sorted(failing):
             plans[app] = ChainPlan(plans[app].hops + 1, plans[app].side)
+        for app in sorted(crowded - failing):
+            plan = plans[app]
+            if delta > 0 and app not in flipped:
+                flipped.add(app)
+                plans[app] = ChainPlan(plan.hops, -plan.side)
+            else:
+                plans[app] = ChainPlan(plan.hops + 1, plan.side)
     return None
 
 

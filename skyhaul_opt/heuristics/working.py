@@ -33,10 +33,31 @@ class Working:
         self.demand = {s.id: s.demand for s in instance.sessions}
         self.app_of = {s.id: s.app for s in instance.sessions}
         self._counter = len(self.relays)
+        self._adjacency: dict[str, dict[str, float]] | None = None
+        self._through: dict[str, frozenset[str]] | None = None
 
     def copy(self) -> Working:
-        """An independent copy."""
-        return copy.deepcopy(self)
+        """An independent copy (the instance is shared, not copied)."""
+        other = copy.copy(self)
+        other.position = {n: p.copy() for n, p in self.position.items()}
+        other.yaw = dict(self.yaw)
+        other.relays = list(self.relays)
+        other.routes = {sid: list(path) for sid, path in self.routes.items()}
+        return other
+
+    def _index(self) -> None:
+        """Neighbours with loads, and sessions per node, computed once per set of routes."""
+        adjacency: dict[str, dict[str, float]] = {}
+        through: dict[str, set[str]] = {}
+        for sid, path in self.routes.items():
+            for node in path:
+                through.setdefault(node, set()).add(sid)
+            for u, v in itertools.pairwise(path):
+                for a, b in ((u, v), (v, u)):
+                    row = adjacency.setdefault(a, {})
+                    row[b] = row.get(b, 0.0) + self.demand[sid]
+        self._adjacency = adjacency
+        self._through = {n: frozenset(s) for n, s in through.items()}
 
     # --- structure -------------------------------------------------------------------
     def layout(self, node: str) -> RadioLayout:
@@ -58,17 +79,15 @@ class Working:
 
     def neighbours(self, node: str) -> dict[str, float]:
         """Neighbours of a node and the load on the link to each."""
-        found: dict[str, float] = {}
-        for sid, path in self.routes.items():
-            for u, v in itertools.pairwise(path):
-                if node in (u, v):
-                    other = v if u == node else u
-                    found[other] = found.get(other, 0.0) + self.demand[sid]
-        return found
+        if self._adjacency is None:
+            self._index()
+        return dict(self._adjacency.get(node, {}))
 
     def sessions_through(self, node: str) -> frozenset[str]:
         """Sessions whose path visits a node."""
-        return frozenset(sid for sid, path in self.routes.items() if node in path)
+        if self._through is None:
+            self._index()
+        return self._through.get(node, frozenset())
 
     def new_relay_id(self) -> str:
         """A relay id not used yet."""
@@ -90,6 +109,7 @@ class Working:
                 else:
                     simple.append(node)
             self.routes[sid] = simple
+        self._adjacency = self._through = None
         used = {n for path in self.routes.values() for n in path}
         for node in list(self.relays):
             if node not in used:
