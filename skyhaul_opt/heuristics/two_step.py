@@ -23,12 +23,18 @@ from skyhaul_opt.heuristics.radial import radial_step
 from skyhaul_opt.heuristics.working import Working
 from skyhaul_opt.instance.model import Instance
 
-BUDGET_TOLERANCE = 1e-4
+BUDGET_TOLERANCE = 1e-3
 
 
 def _two_step(
-    instance: Instance, target: float, yaw_step_deg: float, contract: bool, refine: bool
+    instance: Instance,
+    target: float,
+    yaw_step_deg: float,
+    contract: bool,
+    refine: bool,
+    enough: int | None = None,
 ) -> tuple[Configuration, dict] | None:
+    """Radial then (unless it already uses at most ``enough`` relays) angular."""
     begin = time.perf_counter()
     radial = radial_step(instance, target, yaw_step_deg)
     if radial is None:
@@ -39,7 +45,7 @@ def _two_step(
         "gs_yaw_candidates": radial.candidates,
     }
     configuration = radial.configuration
-    if contract:
+    if contract and (enough is None or radial.relays > enough):
         begin = time.perf_counter()
         count = instance.ground_station.count or 1
         working, stats = angular_step(
@@ -120,7 +126,8 @@ def solve_two_step(
     }
 
     def run(target: float):
-        return _two_step(instance, target, yaw_step_deg, contract, refine)
+        # with a budget, a radial configuration that already fits needs no contraction
+        return _two_step(instance, target, yaw_step_deg, contract, refine, budget)
 
     if budget is not None:
         configuration, statistics = _with_budget(instance, budget, run)
