@@ -13,7 +13,8 @@ with ``w_k = r_k / cos(delta)`` for zig-zag chains (:mod:`.zigzag`) and ``h_max,
 aligned range carrying ``T_k`` (every later hop is aligned). This module solves it exactly by a
 1-D search on the Lagrange multiplier ``mu`` of the sharing constraint: at the optimum each
 ``h_k`` solves ``w_k Cap_k^2 / (T_k h_k^2 (-Cap_k')) = mu`` (the left side falls with ``h``),
-and ``sum_k T_k / Cap_k(h_k(mu))`` falls with ``mu``. The cvxpy + Clarabel form of the same
+and ``sum_k T_k / Cap_k(h_k(mu))`` falls with ``mu``: safeguarded Newton steps on ``log mu``
+outside, on each ``h_k`` inside. The cvxpy + Clarabel form of the same
 program, :func:`skyhaul_opt.formulations.init_deploy_cvx.relax_cvx`, is the reference the
 tests compare against.
 
@@ -28,7 +29,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from skyhaul_opt.capacity.profile import RadioProfile
 
@@ -129,42 +129,59 @@ def relax(hops: FirstHops, shortest: float) -> np.ndarray | None:
 
     guess = [0.5 * (start + longest)]
 
-    def lengths(mu: float) -> np.ndarray:
-        target = math.log(mu)
+    def lengths(t: float) -> tuple[np.ndarray, float]:
+        """Hop lengths at multiplier ``exp(t)``, and ``d sum(shares) / dt`` there."""
         lo, hi = start.copy(), longest.copy()
         h = np.clip(guess[0], lo, hi)  # warm start from the previous multiplier
-        active = (top < target) & (bottom > target)  # the others sit at a bound
+        active = (top < t) & (bottom > t)  # the others sit at a bound
         for _ in range(_INNER_STEPS):
             value, derivative = log_level(h)
-            lo = np.where(value > target, h, lo)  # the level falls with h
-            hi = np.where(value > target, hi, h)
-            step = h - (value - target) / derivative
+            lo = np.where(value > t, h, lo)  # the level falls with h
+            hi = np.where(value > t, hi, h)
+            step = h - (value - t) / derivative
             inside = (step > lo) & (step < hi)
             new = np.where(inside, step, 0.5 * (lo + hi))
-            done = np.all(np.abs(new - h)[active] <= 1e-11 * h[active])
+            done = np.all(np.abs(new - h)[active] <= 1e-10 * h[active])
             h = new
             if done:
                 break
-        h = np.where(top >= target, longest, h)
-        h = np.where(bottom <= target, start, h)
+        h = np.where(top >= t, longest, h)
+        h = np.where(bottom <= t, start, h)
         guess[0] = h
-        return h
-
-    def excess(log_mu: float) -> float:
-        return float(hops.share(lengths(math.exp(log_mu))).sum() - 1.0)
+        # d share_k / dt = (d share_k / dh) (dh / dt) = (T S / C^2) / (d log level / dh)
+        capacity = a * h * h + b * h + d
+        slope = -(2 * a * h + b)
+        _, derivative = log_level(h)
+        rate = np.where(active, hops.load * slope / capacity**2 / derivative, 0.0)
+        return h, float(rate.sum())
 
     # the multiplier lies between the smallest level at the longest hops and the largest at
-    # the shortest ones
+    # the shortest ones; a safeguarded Newton iteration on t = log(mu) finds it
     finite = np.isfinite(bottom)
     lo_t = float(np.min(top)) - 1.0
     hi_t = float(np.max(bottom[finite])) + 1.0 if finite.any() else lo_t + 60.0
-    if excess(hi_t) > 0:
+    h, _ = lengths(hi_t)
+    if hops.share(h).sum() > 1.0:
         return start
-    if excess(lo_t) <= 0:
+    h, _ = lengths(lo_t)
+    if hops.share(h).sum() <= 1.0:
         return longest
-    root = brentq(excess, lo_t, hi_t, xtol=1e-10, rtol=1e-12, maxiter=200)
-    h = lengths(math.exp(root))
-    # the last bisection step can leave the constraint a hair above 1: step inwards
+    t = 0.5 * (lo_t + hi_t)
+    for _ in range(200):
+        h, rate = lengths(t)
+        excess = float(hops.share(h).sum() - 1.0)
+        if abs(excess) <= 1e-12:
+            break
+        if excess > 0:
+            lo_t = t  # shares too large: a larger multiplier shortens the hops
+        else:
+            hi_t = t
+        step = t - excess / rate if rate < 0 else math.nan
+        t = step if lo_t < step < hi_t else 0.5 * (lo_t + hi_t)
+        if hi_t - lo_t <= 1e-10:
+            h, _ = lengths(hi_t)
+            break
+    # the last step can leave the constraint a hair above 1: step inwards
     for _ in range(1000):
         if hops.share(h).sum() <= 1.0 + 1e-12:
             break

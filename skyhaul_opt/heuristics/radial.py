@@ -4,12 +4,13 @@ For a GS yaw ``phi`` the applications fall into the GS sectors; in each sector I
 (:mod:`.init_deploy`) sizes every session's chain so that their first hops share the sector's
 GS radio, and the relaxation is rounded up to whole hops. Chains are straight for relays with
 opposite radios and zig-zag otherwise (:mod:`.zigzag`), so that relay links sit on boresights.
-The yaw is searched over ``[0, period)``: every breakpoint (an application, or the first relay
-of its chain, crossing a sector boundary or a boresight), the midpoints between them and a
-uniform grid (``yaw_step_deg``). Candidates are built and verified in order of relay count;
-the yaw with the fewest relays wins, ties going to the higher verified ``lambda``, then the
-smaller yaw. A chain the verifier rejects is repaired by adding hops to the sessions on the
-failing radios and links.
+The yaw is searched over ``[0, period)``: every alignment of a GS boresight with an
+application or the first relay of its chain, the midpoint of every interval between sector
+changes, and a uniform grid (``yaw_step_deg``). Candidates are planned in order of a lower
+bound on their relays (each session alone on its GS radio) until the bound exceeds the best
+count found; the yaw with the fewest verified relays wins, ties going to the higher verified
+``lambda``, then the smaller yaw. A chain the verifier rejects is repaired by adding hops to
+the sessions on the failing radios and links.
 
 References
 ----------
@@ -164,21 +165,57 @@ class SectorPlanner:
 
 
 def yaw_candidates(instance: Instance, step_deg: float) -> np.ndarray:
-    """GS yaws to try: breakpoints, midpoints between them, and a uniform grid."""
+    """GS yaws to try: alignments, midpoints between sector changes, and a uniform grid.
+
+    An alignment puts a GS boresight exactly on an application or on the first relay of its
+    chain (``theta +- delta``); a sector change is where one of them crosses a sector
+    boundary, and every interval between consecutive changes gets its midpoint. The changes
+    themselves put a first hop on a boundary, the worst place, and are not tried.
+    """
     layout = instance.ground_station
     if layout.unlimited:
         return np.zeros(1)
     period = layout.period
     delta = half_turn(instance.relay_radios)
-    angles = np.concatenate([sector_boundaries(layout.offsets_array), layout.offsets_array])
     bearings = np.array(
         [[a.theta, a.theta + delta, a.theta - delta] for a in instance.applications]
     ).ravel()
-    points = np.mod(bearings[:, None] - angles[None, :], period).ravel()
-    points = np.unique(np.concatenate([[0.0], points]))
-    middles = 0.5 * (points + np.append(points[1:], period))
+    aligned = np.mod(bearings[:, None] - layout.offsets_array[None, :], period).ravel()
+    boundaries = sector_boundaries(layout.offsets_array)
+    changes = np.unique(np.mod(bearings[:, None] - boundaries[None, :], period).ravel())
+    middles = 0.5 * (changes + np.append(changes[1:], changes[0] + period))
     grid = np.arange(0.0, period, math.radians(step_deg)) if step_deg > 0 else np.zeros(0)
-    return np.unique(np.round(np.concatenate([points, middles, grid]) % period, 12))
+    return np.unique(np.round(np.concatenate([aligned, middles, grid]) % period, 12))
+
+
+def relays_lower_bound(instance: Instance, yaw: float, target: float) -> int:
+    """Relays the sessions need at this GS yaw even if each had its GS radio to itself.
+
+    Sharing a radio only shortens first hops, so this bounds the radial step's count from
+    below and lets the yaw search skip yaws that cannot beat the best one found.
+    """
+    delta = half_turn(instance.relay_radios)
+    sector = sectors_at(instance, yaw)
+    layout = instance.ground_station
+    total = 0
+    for app in instance.applications:
+        radio = sector[app.id]
+        boresight = None if radio < 0 else yaw + float(layout.offsets_array[radio])
+        planner = SectorPlanner(instance, [app], boresight, target, delta)
+        if not np.isfinite(planner.reach[0]):
+            return 10**9
+        side = planner.side(app)
+        hops = 1
+        limit = max(2, math.ceil(app.radius / max(instance.flight.safety_distance, 1.0)))
+        while hops <= limit:
+            plan = ChainPlan(hops, side)
+            length, alpha = planner.first_hop(app, plan)
+            capacity = float(instance.profile.capacity(length, alpha, 0.0))
+            if capacity >= planner.loads[0] * (1 - 1e-12) and planner.interior_ok(0, plan):
+                break
+            hops += 1
+        total += hops - 1
+    return total
 
 
 def sectors_at(instance: Instance, yaw: float) -> dict[str, int]:
@@ -217,15 +254,40 @@ def plan_at(instance: Instance, yaw: float, target: float) -> tuple[dict, dict] 
     return plans, sector
 
 
+def _make_room(point: np.ndarray, placed: list[np.ndarray], safety: float) -> np.ndarray:
+    """Move a relay sideways, away from UAVs placed before it, to keep the safety distance.
+
+    Chains towards applications on similar bearings run side by side and can put relays a
+    few metres apart; a sideways step of about the safety distance changes the links little
+    (the verifier then checks them) and keeps the UAVs apart.
+    """
+    margin = 1.05 * safety
+    for _ in range(8):
+        gaps = [float(np.hypot(*(point - q))) for q in placed]
+        if not gaps or min(gaps) >= margin:
+            return point
+        nearest = placed[int(np.argmin(gaps))]
+        away = point - nearest
+        norm = float(np.hypot(*away))
+        if norm < 1e-9:  # on top of it: step perpendicular to the ray from the GS
+            away = np.array([-point[1], point[0]])
+            norm = float(np.hypot(*away)) or 1.0
+        point = nearest + away / norm * margin
+    return point
+
+
 def build_chains(instance: Instance, gs_yaw: float, plans: dict[str, ChainPlan]) -> Configuration:
     """The configuration of one relay chain per application (shared by its sessions)."""
     delta = half_turn(instance.relay_radios)
     layout = instance.relay_radios
     relays: list[NodePose] = []
     chain_of: dict[str, list[str]] = {}
+    placed = [np.zeros(2), *(a.position for a in instance.applications)]
     for app in instance.applications:
         plan = plans[app.id]
         points = chain_points(np.zeros(2), app.position, plan.hops, delta, plan.side)
+        points = [_make_room(p, placed, instance.flight.safety_distance) for p in points]
+        placed += points
         nodes = [np.zeros(2), *points, app.position]
         ids = []
         for k, point in enumerate(points, start=1):
@@ -338,18 +400,20 @@ def radial_step(instance: Instance, target: float = 1.0, yaw_step_deg: float = 1
     RadialResult or None
         ``None`` when no GS yaw gives a verified configuration.
     """
-    candidates = []
-    for yaw in yaw_candidates(instance, yaw_step_deg):
-        planned = plan_at(instance, float(yaw), target)
+    yaws = [float(y) for y in yaw_candidates(instance, yaw_step_deg)]
+    order = sorted((relays_lower_bound(instance, y, target), y) for y in yaws)
+    best = None
+    evaluated = 0
+    for bound, yaw in order:
+        if best is not None and bound > best[0]:
+            break  # no later yaw can use fewer relays than the best one found
+        planned = plan_at(instance, yaw, target)
+        evaluated += 1
         if planned is None:
             continue
         plans, sector = planned
-        candidates.append((sum(p.relays for p in plans.values()), float(yaw), plans, sector))
-    candidates.sort(key=lambda c: (c[0], c[1]))
-    best = None
-    for count, yaw, plans, sector in candidates:
-        if best is not None and count > best[0]:
-            break
+        if best is not None and sum(p.relays for p in plans.values()) > best[0]:
+            continue
         realized = realize(instance, yaw, plans, target)
         if realized is None:
             continue
@@ -368,4 +432,4 @@ def radial_step(instance: Instance, target: float = 1.0, yaw_step_deg: float = 1
     if best is None:
         return None
     _, _, configuration, yaw, plans, sector, lam = best
-    return RadialResult(configuration, yaw, plans, sector, lam, len(candidates))
+    return RadialResult(configuration, yaw, plans, sector, lam, evaluated)

@@ -9,7 +9,8 @@ node that is not deployed, or pass through an application UAV or the GS.
 from __future__ import annotations
 
 import math
-from itertools import combinations
+
+import numpy as np
 
 from skyhaul_opt.configuration.model import Configuration, PathShare
 from skyhaul_opt.instance.model import GS_ID, Instance, Session
@@ -51,13 +52,13 @@ def placement_problems(
         )
     nodes = list(configuration.nodes.values())
     limit = instance.flight.safety_distance
-    for first, second in combinations(nodes, 2):
-        gap = math.hypot(first.x - second.x, first.y - second.y)
-        if gap < limit:
-            problems.append(
-                f"{first.id} and {second.id} are {gap:.2f} m apart, closer than the safety"
-                f" distance {limit:g} m"
-            )
+    points = np.array([[n.x, n.y] for n in nodes])
+    gaps = np.hypot(*(points[:, None, :] - points[None, :, :]).transpose(2, 0, 1))
+    for a, b in zip(*np.nonzero(np.triu(gaps < limit, k=1)), strict=True):
+        problems.append(
+            f"{nodes[a].id} and {nodes[b].id} are {gaps[a, b]:.2f} m apart, closer than the"
+            f" safety distance {limit:g} m"
+        )
     return problems
 
 
