@@ -6,13 +6,13 @@ relay UAVs employed. Here, the Relay UAV deployment is optimized for each applic
 isolation, while accounting for other application UAVs that are sharing the same radio of the
 GS UAV."
 
-Our reading (docs/heuristics.md): the GS keeps the yaw that serves the applications best
-directly (MinDrone's), so nothing is optimized for relays; in each GS sector the radio's time
-is split in proportion to the sessions' demands, so that every session "accounts for" the
-others by needing a first hop that carries the whole sector's demand; each chain then takes
+Our reading (docs/heuristics.md): the GS takes the yaw that best serves the applications'
+bearings (:func:`capacity_yaw`), so nothing is optimized for relays; in each GS sector the
+radio's time is split in proportion to the sessions' demands, so that every session "accounts
+for" the others by needing a first hop that carries the whole sector's demand; each chain takes
 the fewest hops that do so. When the proportional split cannot carry a sector, that sector
-takes Init_Deploy's split, and when MinDrone's yaw gives no verified configuration the GS yaw
-search of the radial step is used, so that MaxCap reaches ``lambda = 1`` wherever Air-Part does.
+takes Init_Deploy's split, and when that yaw gives no verified configuration the GS yaw search
+of the radial step is used, so that MaxCap reaches ``lambda = 1`` wherever Air-Part does.
 No relay is shared between sessions. With an unlimited GS every session has its own GS radio
 and MaxCap coincides with Air-Part.
 """
@@ -25,7 +25,6 @@ import numpy as np
 
 from skyhaul_opt.configuration.model import SolverOutput
 from skyhaul_opt.errors import NoSolutionError
-from skyhaul_opt.heuristics.min_drone import solve_min_drone
 from skyhaul_opt.heuristics.radial import (
     ChainPlan,
     SectorPlanner,
@@ -33,8 +32,11 @@ from skyhaul_opt.heuristics.radial import (
     sectors_at,
     yaw_candidates,
 )
+from skyhaul_opt.heuristics.solve_orient import solve_orient
 from skyhaul_opt.heuristics.zigzag import half_turn
 from skyhaul_opt.instance.model import Application, Instance
+
+SHORT_M = 50.0
 
 
 def _proportional(sector: SectorPlanner) -> list[ChainPlan] | None:
@@ -82,6 +84,21 @@ def maxcap_plans(instance: Instance, yaw: float, target: float) -> dict[str, Cha
     return plans
 
 
+def capacity_yaw(instance: Instance) -> float:
+    """The GS yaw that best serves the applications' bearings (Solve_Orient at the GS).
+
+    The applications are placed at a short distance along their bearings, so that the yaw
+    depends on the angles and the demands only (MinDrone's yaw is undefined when the
+    applications are out of direct reach).
+    """
+    bearings = np.array([a.theta for a in instance.applications])
+    near = SHORT_M * np.column_stack([np.cos(bearings), np.sin(bearings)])
+    loads = np.array([instance.app_load(a.id) for a in instance.applications])
+    return solve_orient(
+        (0.0, 0.0), instance.ground_station, near, np.zeros(len(near)), loads, instance.profile
+    ).yaw
+
+
 def solve_maxcap(
     instance: Instance, target_lambda: float = 1.0, yaw_step_deg: float = 1.0
 ) -> SolverOutput:
@@ -92,21 +109,22 @@ def solve_maxcap(
     NoSolutionError
         When no GS yaw gives a verified configuration.
     """
-    first = solve_min_drone(instance).configuration.ground_station.yaw
-    yaws = [
-        first,
-        *(float(y) for y in yaw_candidates(instance, yaw_step_deg) if not np.isclose(y, first)),
-    ]
-    for attempt, yaw in enumerate(yaws):
+    first = capacity_yaw(instance)
+    plans = maxcap_plans(instance, first, target_lambda)
+    realized = None if plans is None else realize(instance, first, plans, target_lambda)
+    if realized is not None:
+        statistics = {"gs_yaw_deg": math.degrees(first), "gs_yaw_searched": False}
+        return SolverOutput(realized[0], {"yaw_step_deg": yaw_step_deg}, statistics)
+    # the capacity-oriented yaw cannot serve every sector: take the best yaw of the search
+    best = None
+    for yaw in (float(y) for y in yaw_candidates(instance, yaw_step_deg)):
         plans = maxcap_plans(instance, yaw, target_lambda)
-        if plans is None:
-            continue
-        realized = realize(instance, yaw, plans, target_lambda)
-        if realized is None:
-            continue
-        configuration, _, _ = realized
-        statistics = {"gs_yaw_deg": math.degrees(yaw), "gs_yaw_from_min_drone": attempt == 0}
-        return SolverOutput(configuration, {"yaw_step_deg": yaw_step_deg}, statistics)
+        realized = None if plans is None else realize(instance, yaw, plans, target_lambda)
+        if realized is not None and (best is None or realized[0].relay_count < best[0].relay_count):
+            best = (realized[0], yaw)
+    if best is not None:
+        statistics = {"gs_yaw_deg": math.degrees(best[1]), "gs_yaw_searched": True}
+        return SolverOutput(best[0], {"yaw_step_deg": yaw_step_deg}, statistics)
     raise NoSolutionError(
         f"{instance.source}: maxcap: no GS yaw gives chains that reach lambda {target_lambda:g}"
     )
