@@ -40,7 +40,7 @@ def test_solve_prints_a_summary_and_writes_a_verified_solution(tmp_path):
 def test_verify_exits_1_with_reasons_when_infeasible(tmp_path):
     """At target 1 the MinDrone configuration of exp1-near is infeasible: exit 1, reasons."""
     out = tmp_path / "s.json"
-    assert skyhaul("solve", EXP1, "-o", out, "--quiet").returncode == 0
+    assert skyhaul("solve", EXP1, "--method", "min-drone", "-o", out, "--quiet").returncode == 0
     result = skyhaul("verify", EXP1, out, "--target-lambda", "1")
     assert result.returncode == 1
     assert "INFEASIBLE" in result.stdout and "overloaded" in result.stdout
