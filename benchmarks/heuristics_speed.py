@@ -3,7 +3,7 @@
 Instances follow the paper's large-scale simulation: applications scattered in a 900 m disc
 around the GS, demands uniform in 100-1000 Mbps, 3-radio relays, and a GS with unlimited radios
 (a second series gives the GS three radios, so that sessions share GS sectors, with demands of
-20-120 Mbps so that three radios can carry them). For each size
+10-60 Mbps so that three radios can carry them). For each size
 (5, 10, 20, 40 applications) and method, the median wall time over the instances is reported,
 with the median relays; infeasible draws (a method finds no configuration) are counted, not
 timed. The growth of two-step's time is fitted against applications, sessions per GS sector
@@ -112,7 +112,7 @@ def report(rows, args) -> str:
         f"- commit {_commit()}, {datetime.date.today().isoformat()}, {os.cpu_count()} cores,"
         f" {platform.python_implementation()} {platform.python_version()}",
         "- instances: applications scattered in a 900 m disc, 3-radio relays; series `unlimited`"
-        " (the paper's GS, 100-1000 Mbps) and `3` (a GS with three radios, 20-120 Mbps so that"
+        " (the paper's GS, 100-1000 Mbps) and `3` (a GS with three radios, 10-60 Mbps so that"
         " its sectors can carry every session)",
         "- time: wall time of the method alone (the verifier run afterwards is not counted);"
         " median over the instances where the method found a configuration",
@@ -176,7 +176,7 @@ def main() -> int:
     args = parser.parse_args()
     rows = run(args.sizes, args.instances, "unlimited", args.seed, (100.0, 1000.0))
     # three GS radios must carry every session: lighter demands keep the sectors feasible
-    rows += run(args.sizes, args.instances, 3, args.seed, (20.0, 120.0))
+    rows += run(args.sizes, args.instances, 3, args.seed, (10.0, 60.0))
     OUT.mkdir(parents=True, exist_ok=True)
     text = report(rows, args)
     atomic_write_text(OUT / "report.md", text)

@@ -254,7 +254,7 @@ def plan_at(instance: Instance, yaw: float, target: float) -> tuple[dict, dict] 
     return plans, sector
 
 
-def _make_room(point: np.ndarray, placed: list[np.ndarray], safety: float) -> np.ndarray:
+def _make_room(point: np.ndarray, placed: np.ndarray, safety: float) -> np.ndarray:
     """Move a relay sideways, away from UAVs placed before it, to keep the safety distance.
 
     Chains towards applications on similar bearings run side by side and can put relays a
@@ -263,16 +263,16 @@ def _make_room(point: np.ndarray, placed: list[np.ndarray], safety: float) -> np
     """
     margin = 1.05 * safety
     for _ in range(8):
-        gaps = [float(np.hypot(*(point - q))) for q in placed]
-        if not gaps or min(gaps) >= margin:
+        gaps = np.hypot(placed[:, 0] - point[0], placed[:, 1] - point[1])
+        k = int(np.argmin(gaps))
+        if gaps[k] >= margin:
             return point
-        nearest = placed[int(np.argmin(gaps))]
-        away = point - nearest
+        away = point - placed[k]
         norm = float(np.hypot(*away))
         if norm < 1e-9:  # on top of it: step perpendicular to the ray from the GS
             away = np.array([-point[1], point[0]])
             norm = float(np.hypot(*away)) or 1.0
-        point = nearest + away / norm * margin
+        point = placed[k] + away / norm * margin
     return point
 
 
@@ -282,12 +282,16 @@ def build_chains(instance: Instance, gs_yaw: float, plans: dict[str, ChainPlan])
     layout = instance.relay_radios
     relays: list[NodePose] = []
     chain_of: dict[str, list[str]] = {}
-    placed = [np.zeros(2), *(a.position for a in instance.applications)]
+    placed = np.vstack([np.zeros(2), instance.app_positions])
     for app in instance.applications:
         plan = plans[app.id]
         points = chain_points(np.zeros(2), app.position, plan.hops, delta, plan.side)
-        points = [_make_room(p, placed, instance.flight.safety_distance) for p in points]
-        placed += points
+        moved = []
+        for point in points:
+            point = _make_room(point, placed, instance.flight.safety_distance)
+            placed = np.vstack([placed, point])
+            moved.append(point)
+        points = moved
         nodes = [np.zeros(2), *points, app.position]
         ids = []
         for k, point in enumerate(points, start=1):
