@@ -12,10 +12,10 @@ import sys
 from collections.abc import Sequence
 
 from skyhaul_opt import __version__
-from skyhaul_opt.cli import capacity, plot, schema, solve, verify
+from skyhaul_opt.cli import capacity, migrate, plot, schema, solve, verify
 from skyhaul_opt.errors import SkyhaulError
 
-COMMANDS = (solve, verify, plot, schema, capacity)
+COMMANDS = (solve, verify, plot, migrate, schema, capacity)
 
 
 class _Parser(argparse.ArgumentParser):

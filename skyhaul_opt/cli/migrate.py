@@ -1,0 +1,100 @@
+"""``skyhaul migrate``: a collision-free migration plan between two configurations."""
+
+from __future__ import annotations
+
+import argparse
+
+from skyhaul_opt.configuration.files import read_solution
+from skyhaul_opt.errors import InputError, NoSolutionError
+from skyhaul_opt.instance import read_instance
+from skyhaul_opt.migration import plan_migration, write_plan
+from skyhaul_opt.verifier import verify
+
+
+def register(commands: argparse._SubParsersAction) -> None:
+    """Add the ``migrate`` subcommand."""
+    parser = commands.add_parser(
+        "migrate",
+        help="plan a collision-free migration between configurations",
+        description="Plan the migration from OLD to NEW (M2BM matching, conflict colouring,"
+        " altitude layers, three phases), check it, and write it. With --from-ground, give"
+        " only NEW: an initial deployment from the depot.",
+    )
+    parser.add_argument("instance", help="instance of the NEW configuration (altitudes, flight)")
+    parser.add_argument(
+        "configurations", nargs="+", metavar="OLD NEW", help="solution or configuration files"
+    )
+    parser.add_argument("-o", "--output", required=True, help="plan file to write (JSON)")
+    parser.add_argument(
+        "--from-ground",
+        action="store_true",
+        help="initial deployment: every UAV takes off from the depot",
+    )
+    parser.add_argument(
+        "--depot",
+        default="0,0",
+        metavar="X,Y",
+        help="ground point (m) where extra relays launch or land (default 0,0)",
+    )
+    parser.add_argument(
+        "--matching",
+        choices=("threshold", "paper"),
+        default="threshold",
+        help="M2BM first pass: fast threshold search or the paper's algorithm",
+    )
+    parser.set_defaults(run=run)
+
+
+def _depot(text: str) -> tuple[float, float]:
+    try:
+        x, y = (float(v) for v in text.split(","))
+    except ValueError:
+        raise InputError(
+            "<argument>", "--depot", f'must be "X,Y" in metres, got {text!r}'
+        ) from None
+    return x, y
+
+
+def run(args: argparse.Namespace) -> int:
+    """Plan, check, write and summarize."""
+    instance = read_instance(args.instance)
+    expected = 1 if args.from_ground else 2
+    if len(args.configurations) != expected:
+        what = "NEW" if args.from_ground else "OLD and NEW"
+        raise InputError("<argument>", "configurations", f"give {what}")
+    new = read_solution(args.configurations[-1]).configuration
+    old = None if args.from_ground else read_solution(args.configurations[0]).configuration
+    report = verify(instance, new, target=0.0, fairness=False)
+    if not report.feasible:
+        raise NoSolutionError(
+            f"{args.configurations[-1]}: the new configuration is not valid for"
+            f" {instance.source}: {'; '.join(report.reasons)}"
+        )
+    plan = plan_migration(instance, old, new, _depot(args.depot), args.matching)
+    write_plan(plan, args.output)
+    relays = plan.moves.relay_moves
+    moved = [m for m in relays if m.length > 1e-9]
+    launched = sum(m.start_on_ground for m in relays)
+    landed = sum(m.end_on_ground for m in relays)
+    apps = [m for m in plan.moves.moves if m.role == "application" and m.moves]
+    print(
+        f"moves       {len(moved)} relays ({launched} launch, {landed} land),"
+        f" {len(apps)} applications"
+    )
+    print(
+        f"bottleneck  {plan.moves.matching.bottleneck:.1f} m (total"
+        f" {plan.moves.matching.total:.1f} m, {plan.moves.method})"
+    )
+    print(
+        f"layers      {plan.colouring.colours} ({', '.join(f'{j:+d}' for j in plan.layers_used)};"
+        f" {plan.colouring.method})"
+    )
+    for name, start, end in plan.phases:
+        print(f"phase       {name}: {start:.1f} - {end:.1f} s")
+    print(f"makespan    {plan.makespan:.1f} s")
+    print(
+        f"separation  {plan.safety.min_separation:.2f} m at least (safety distance"
+        f" {plan.safety.safety:g} m)"
+    )
+    print(f"plan written to {args.output}")
+    return 0

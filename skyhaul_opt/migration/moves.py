@@ -1,0 +1,189 @@
+"""Who flies where in a migration: matched relays, launches and returns, applications, the GS.
+
+Relays are interchangeable: the old relays are matched to the new relay positions by M2BM
+(:mod:`.matching`). With unequal fleets, extra relays launch from, or return to, the depot
+(default: the GS take-off point), each at its own slot on the ground: slots sit on a line
+heading east from the depot, the first two safety distances away and the next ones 1.5 safety
+distances apart, so that vehicles climbing or landing there keep clear of each other and of the
+GS UAV hovering above the depot. Application UAVs keep their identity (their moves are given
+by the two configurations); the GS UAV stays.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from skyhaul_opt.configuration.model import Configuration, NodePose
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.instance.model import GS_ID, Instance
+from skyhaul_opt.migration.matching import Matching, distances, m2bm
+
+GROUND = 0.0
+
+
+@dataclass(frozen=True)
+class Move:
+    """One vehicle's move.
+
+    Attributes
+    ----------
+    vehicle
+        Vehicle id: the old relay id for a relay already flying, ``new-<id>`` for a launch,
+        the application id, or ``GS``.
+    role
+        ``"relay"``, ``"application"`` or ``"gs"``.
+    start, end
+        ``(x, y)`` in metres.
+    start_on_ground, end_on_ground
+        Launch from, or return to, a depot slot.
+    yaw_start, yaw_end
+        Yaws (radians) before and after.
+    from_id, to_id
+        The node ids in the old and new configurations (``None`` at the depot).
+    """
+
+    vehicle: str
+    role: str
+    start: tuple[float, float]
+    end: tuple[float, float]
+    start_on_ground: bool = False
+    end_on_ground: bool = False
+    yaw_start: float = 0.0
+    yaw_end: float = 0.0
+    from_id: str | None = None
+    to_id: str | None = None
+
+    @property
+    def length(self) -> float:
+        """Horizontal distance flown (m)."""
+        return math.dist(self.start, self.end)
+
+    @property
+    def moves(self) -> bool:
+        """Whether the vehicle leaves its place (horizontally, or to or from the ground)."""
+        return self.length > 1e-9 or self.start_on_ground or self.end_on_ground
+
+
+def depot_slots(instance: Instance, depot: tuple[float, float], count: int) -> list[tuple]:
+    """``count`` ground slots near the depot, clear of each other and of the GS above it."""
+    safety = instance.flight.safety_distance
+    return [(depot[0] + (2.0 + 1.5 * k) * safety, depot[1]) for k in range(count)]
+
+
+@dataclass
+class MovePlan:
+    """All moves and how the relays were matched."""
+
+    moves: list[Move]
+    matching: Matching
+    method: str
+
+    @property
+    def relay_moves(self) -> list[Move]:
+        """The relays' moves."""
+        return [m for m in self.moves if m.role == "relay"]
+
+
+def _check_apps(old: Configuration | None, new: Configuration) -> None:
+    if old is None:
+        return
+    before = {a.id for a in old.applications}
+    after = {a.id for a in new.applications}
+    if before != after:
+        problem = f"the configurations have different applications ({sorted(before ^ after)})"
+        raise InputError("<configurations>", "applications", problem)
+
+
+def plan_moves(
+    instance: Instance,
+    old: Configuration | None,
+    new: Configuration,
+    depot: tuple[float, float] = (0.0, 0.0),
+    method: str = "threshold",
+) -> MovePlan:
+    """Match old relays to new positions and list every vehicle's move.
+
+    Parameters
+    ----------
+    instance
+        Gives the safety distance (for depot slots).
+    old
+        The configuration the fleet is in; ``None`` for an initial deployment from the ground
+        (every relay and application then launches from the depot).
+    new
+        The configuration to reach.
+    depot
+        Ground point that extra relays launch from or return to.
+    method
+        ``"threshold"`` (fast) or ``"paper"`` for the bottleneck pass.
+    """
+    _check_apps(old, new)
+    old_relays = list(old.relays) if old is not None else []
+    new_relays = list(new.relays)
+    launches = max(0, len(new_relays) - len(old_relays))
+    returns = max(0, len(old_relays) - len(new_relays))
+    launch_apps = old is None
+    slot_count = launches + returns + (len(new.applications) if launch_apps else 0)
+    slots = depot_slots(instance, depot, slot_count)
+    launch_slots, return_slots = slots[:launches], slots[launches : launches + returns]
+    app_slots = slots[launches + returns :]
+
+    sources = [(r.x, r.y) for r in old_relays] + launch_slots
+    targets = [(r.x, r.y) for r in new_relays] + return_slots
+    cost = distances(np.array(sources).reshape(-1, 2), np.array(targets).reshape(-1, 2))
+    matching = m2bm(cost, method)
+
+    moves: list[Move] = []
+    for i, j in enumerate(matching.target):
+        start_pose: NodePose | None = old_relays[i] if i < len(old_relays) else None
+        end_pose: NodePose | None = new_relays[j] if j < len(new_relays) else None
+        vehicle = start_pose.id if start_pose is not None else f"new-{end_pose.id}"
+        moves.append(
+            Move(
+                vehicle=vehicle,
+                role="relay",
+                start=sources[i],
+                end=targets[j],
+                start_on_ground=start_pose is None,
+                end_on_ground=end_pose is None,
+                yaw_start=start_pose.yaw if start_pose else (end_pose.yaw if end_pose else 0.0),
+                yaw_end=end_pose.yaw if end_pose else (start_pose.yaw if start_pose else 0.0),
+                from_id=start_pose.id if start_pose else None,
+                to_id=end_pose.id if end_pose else None,
+            )
+        )
+    old_apps = {a.id: a for a in old.applications} if old is not None else {}
+    for k, app in enumerate(new.applications):
+        before = old_apps.get(app.id)
+        start = (before.x, before.y) if before is not None else app_slots[k]
+        moves.append(
+            Move(
+                vehicle=app.id,
+                role="application",
+                start=start,
+                end=(app.x, app.y),
+                start_on_ground=before is None,
+                yaw_start=before.yaw if before is not None else app.yaw,
+                yaw_end=app.yaw,
+                from_id=app.id if before is not None else None,
+                to_id=app.id,
+            )
+        )
+    gs_old = old.ground_station if old is not None else new.ground_station
+    moves.append(
+        Move(
+            vehicle=GS_ID,
+            role="gs",
+            start=(0.0, 0.0),
+            end=(0.0, 0.0),
+            start_on_ground=old is None,
+            yaw_start=gs_old.yaw,
+            yaw_end=new.ground_station.yaw,
+            from_id=GS_ID,
+            to_id=GS_ID,
+        )
+    )
+    return MovePlan(moves, matching, method)
