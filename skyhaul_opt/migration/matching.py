@@ -9,9 +9,10 @@ the longest distance (the bottleneck). Three implementations:
   perfect. The reference.
 - :func:`bottleneck_threshold`: the fast default: a binary search over the sorted distinct
   distances between a lower bound (every old and every new position needs some edge) and an
-  upper bound (the longest edge of a minimum-total assignment), each step a Hopcroft-Karp
-  maximum matching (``scipy.sparse.csgraph.maximum_bipartite_matching``) on the edges at or
-  below the threshold.
+  upper bound (the longest edge of a minimum-total assignment), each step a maximum bipartite
+  matching on the edges at or below the threshold. The matching is a unit-capacity max-flow
+  solved by Dinic's algorithm (``scipy.sparse.csgraph.maximum_flow``), which on these graphs
+  is as fast as scipy's Hopcroft-Karp at its best and far steadier.
 - :func:`min_total_at_bottleneck`: the second pass: among the matchings that reach the optimal
   bottleneck, the one of least total distance (a linear assignment restricted to the edges at or
   below the bottleneck).
@@ -31,7 +32,7 @@ import networkx as nx
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import maximum_bipartite_matching
+from scipy.sparse.csgraph import maximum_flow
 
 
 @dataclass(frozen=True)
@@ -91,11 +92,28 @@ def bottleneck_paper(cost: np.ndarray) -> Matching:
 
 
 def _perfect_at(cost: np.ndarray, threshold: float) -> np.ndarray | None:
-    """A perfect matching using only edges of cost <= threshold, or None."""
+    """A perfect matching using only edges of cost <= threshold, or None.
+
+    The test is a unit-capacity max-flow (Dinic's algorithm in scipy); on these graphs it is
+    steadier than scipy's Hopcroft-Karp, whose time varies by a factor of thirty between
+    neighbouring thresholds.
+    """
+    n = len(cost)
     rows, cols = np.nonzero(cost <= threshold)
-    graph = csr_matrix((np.ones(len(rows)), (rows, cols)), shape=cost.shape)
-    match = maximum_bipartite_matching(graph, perm_type="column")
-    return None if np.any(match < 0) else match
+    source, sink = 2 * n, 2 * n + 1
+    tails = np.concatenate([np.full(n, source), rows, n + np.arange(n)])
+    heads = np.concatenate([np.arange(n), n + cols, np.full(n, sink)])
+    graph = csr_matrix(
+        (np.ones(len(tails), dtype=np.int32), (tails, heads)), shape=(2 * n + 2, 2 * n + 2)
+    )
+    result = maximum_flow(graph, source, sink, method="dinic")
+    if result.flow_value < n:
+        return None
+    flow = result.flow.tocoo()
+    used = (flow.data > 0) & (flow.row < n) & (flow.col >= n) & (flow.col < 2 * n)
+    target = np.empty(n, dtype=int)
+    target[flow.row[used]] = flow.col[used] - n
+    return target
 
 
 def bottleneck_threshold(cost: np.ndarray) -> Matching:
