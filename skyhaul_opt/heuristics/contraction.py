@@ -27,12 +27,12 @@ R. K. Sheshadri et al., "SkyHaul", section "SkyHaul Design", angular optimizatio
 from __future__ import annotations
 
 import itertools
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import minimize
 
+from skyhaul_opt.heuristics.neighbourhood import best_lambda_on_grid
 from skyhaul_opt.heuristics.solve_orient import orientation_lambda, solve_orient
 from skyhaul_opt.heuristics.working import Working
 from skyhaul_opt.verifier import verify
@@ -55,24 +55,31 @@ class ContractionStats:
     candidates_tried: int = 0
     contractions: int = 0
     refined: int = 0
+    screened: int = 0
 
 
 def disc_vertices(centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
     """Vertices of the intersection of discs: pairwise circle crossings inside every disc."""
-    points = []
-    for a, b in itertools.combinations(range(len(centres)), 2):
-        delta = centres[b] - centres[a]
-        gap = float(np.hypot(*delta))
-        ra, rb = radii[a], radii[b]
-        if gap == 0 or gap > ra + rb or gap < abs(ra - rb):
-            continue
-        along = (ra * ra - rb * rb + gap * gap) / (2 * gap)
-        height = math.sqrt(max(ra * ra - along * along, 0.0))
-        base = centres[a] + along * delta / gap
-        normal = np.array([-delta[1], delta[0]]) / gap
-        points += [base + height * normal, base - height * normal]
-    kept = [p for p in points if np.all(np.hypot(*(centres - p).T) <= radii + INSIDE_TOL)]
-    return np.array(kept).reshape(-1, 2)
+    centres, radii = np.asarray(centres, dtype=float), np.asarray(radii, dtype=float)
+    a, b = np.triu_indices(len(centres), k=1)
+    delta = centres[b] - centres[a]
+    gap = np.hypot(delta[:, 0], delta[:, 1])
+    ra, rb = radii[a], radii[b]
+    crossing = (gap > 0) & (gap <= ra + rb) & (gap >= np.abs(ra - rb))
+    if not crossing.any():
+        return np.zeros((0, 2))
+    a, delta, gap, ra, rb = a[crossing], delta[crossing], gap[crossing], ra[crossing], rb[crossing]
+    along = (ra * ra - rb * rb + gap * gap) / (2 * gap)
+    height = np.sqrt(np.maximum(ra * ra - along * along, 0.0))
+    base = centres[a] + (along / gap)[:, None] * delta
+    normal = np.column_stack([-delta[:, 1], delta[:, 0]]) / gap[:, None]
+    # both crossings of each pair, in pair order (+ then -), as the scan order breaks ties
+    points = np.stack([base + height[:, None] * normal, base - height[:, None] * normal], axis=1)
+    points = points.reshape(-1, 2)
+    reach = np.hypot(
+        points[:, None, 0] - centres[None, :, 0], points[:, None, 1] - centres[None, :, 1]
+    )
+    return points[np.all(reach <= radii + INSIDE_TOL, axis=1)]
 
 
 def contraction_points(centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
@@ -127,13 +134,57 @@ class Contractor:
                 continue
             gap = float(np.hypot(*(w.position[i] - w.position[j])))
             pairs.append((gap, i, j))
+        empty = self._empty_regions(relays)
         for _, i, j in sorted(pairs):
             self.stats.pairs_tried += 1
-            if self._try(i, j):
+            if (i, j) in empty or (j, i) in empty:
+                self.stats.screened += 1
+            elif self._try(i, j):
                 self.stats.contractions += 1
                 return True
             self.failed.add(frozenset((i, j)))
         return False
+
+    def _empty_regions(self, relays: list[str]) -> set[tuple[str, str]]:
+        """Non-adjacent relay pairs whose contraction region is provably empty.
+
+        A necessary condition for a point within reach of every neighbour of ``i`` and ``j``
+        is that every two of the neighbours' discs meet. Tested at once for all pairs, with each
+        link's own load (a shared neighbour's summed load only shrinks its disc), this rules out
+        most pairs before the exact region is built. Adjacent pairs are left to the exact test,
+        since the link between them does not count.
+        """
+        w = self.working
+        owners, centres, loads, adjacent = [], [], [], set()
+        for k, relay in enumerate(relays):
+            for other, load in w.neighbours(relay).items():
+                owners.append(k)
+                centres.append(w.position[other])
+                loads.append(load)
+                adjacent.add((relay, other))
+        if not owners:
+            return set()
+        owners_arr = np.asarray(owners)
+        centres_arr = np.asarray(centres, dtype=float)
+        reach = np.asarray(self.instance.profile.max_range(self.target * np.asarray(loads)))
+        reach = np.where(np.isfinite(reach), reach, -np.inf)  # no disc: nothing meets it
+        gaps = np.hypot(
+            centres_arr[:, None, 0] - centres_arr[None, :, 0],
+            centres_arr[:, None, 1] - centres_arr[None, :, 1],
+        )
+        apart = (gaps > reach[:, None] + reach[None, :] + 1e-6).astype(np.int32)
+        # any disjoint pair of discs between the neighbours of relay a and of relay b
+        by_owner = np.zeros((len(relays), len(owners)), dtype=np.int32)
+        by_owner[owners_arr, np.arange(len(owners))] = 1
+        blocked = (by_owner @ apart @ by_owner.T) > 0
+        own = blocked.diagonal()
+        first, second = np.nonzero(np.triu(blocked | own[:, None] | own[None, :], k=1))
+        out = set()
+        for a, b in zip(first.tolist(), second.tolist(), strict=True):
+            i, j = relays[a], relays[b]
+            if (i, j) not in adjacent and (j, i) not in adjacent:
+                out.add((i, j))
+        return out
 
     def _region(self, i: str, j: str):
         w = self.working
@@ -148,15 +199,12 @@ class Contractor:
         reach = np.asarray(self.instance.profile.max_range(self.target * loads), dtype=float)
         return names, centres, reach, loads
 
-    def _coarse(self, point: np.ndarray, region) -> float:
-        """The optimistic lambda on a coarse yaw grid (a quick estimate from below)."""
+    def _coarse(self, points: np.ndarray, region) -> np.ndarray:
+        """Per point, the optimistic lambda on a coarse yaw grid (a quick estimate from below)."""
         _, centres, _, loads = region
         layout = self.instance.relay_radios
         yaws = np.linspace(0.0, layout.period, REFINE_YAWS, endpoint=False)
-        lam = orientation_lambda(
-            yaws, point, layout, centres, np.zeros(len(centres)), loads, self.instance.profile
-        )
-        return float(lam.max())
+        return best_lambda_on_grid(points, yaws, layout, centres, loads, self.instance.profile)
 
     def _optimistic(self, point: np.ndarray, region) -> float:
         """Solve_Orient lambda of a relay at ``point`` if its neighbours aimed back at it."""
@@ -176,8 +224,8 @@ class Contractor:
         _, centres, reach, _ = region
         if np.any(~np.isfinite(reach)):
             return None
-        points = contraction_points(centres, reach)
-        points = np.array([p for p in points if self._clear(p, {i, j})]).reshape(-1, 2)
+        points = np.asarray(contraction_points(centres, reach), dtype=float).reshape(-1, 2)
+        points = points[self._clear(points, self._stayers({i, j}))]
         if not len(points):
             return None
         w = self.working
@@ -186,15 +234,18 @@ class Contractor:
         score = ((points[:, None, :] - apps[None, :, :]) ** 2).sum(axis=(1, 2))
         return points[np.argsort(score, kind="stable")], region
 
-    def _clear(self, point: np.ndarray, removed: set[str]) -> bool:
-        """At least the safety distance from every UAV that stays."""
+    def _stayers(self, removed: set[str]) -> np.ndarray:
+        """Positions of every UAV that stays when ``removed`` are replaced, shape ``(n, 2)``."""
         w = self.working
-        safety = self.instance.flight.safety_distance
-        return all(
-            float(np.hypot(*(point - p))) >= safety
-            for n, p in w.position.items()
-            if n not in removed
+        return np.array([p for n, p in w.position.items() if n not in removed]).reshape(-1, 2)
+
+    def _clear(self, points: np.ndarray, stayers: np.ndarray) -> np.ndarray:
+        """Per point (rows of ``points``), whether it keeps the safety distance from ``stayers``."""
+        points = np.atleast_2d(points)
+        gaps = np.hypot(
+            points[:, None, 0] - stayers[None, :, 0], points[:, None, 1] - stayers[None, :, 1]
         )
+        return np.all(gaps >= self.instance.flight.safety_distance, axis=1)
 
     def _try(self, i: str, j: str) -> bool:
         found = self._candidates(i, j)
@@ -202,9 +253,8 @@ class Contractor:
             return False
         points, region = found
         best_point, best_lam = points[0], -1.0
-        for point in points:
+        for point, coarse in zip(points, self._coarse(points, region).tolist(), strict=True):
             self.stats.candidates_tried += 1
-            coarse = self._coarse(point, region)
             if coarse > best_lam:
                 best_point, best_lam = point, coarse
             if coarse < SCREEN * self.target:
@@ -225,15 +275,21 @@ class Contractor:
         """A small grid over the region's bounding box: a better start for the refinement."""
         _, centres, reach, _ = region
         low, high = points.min(axis=0), points.max(axis=0)
-        for x in np.linspace(low[0], high[0], PROBE):
-            for y in np.linspace(low[1], high[1], PROBE):
-                point = np.array([x, y])
-                inside = np.all(np.hypot(*(centres - point).T) <= reach + INSIDE_TOL)
-                if not inside or not self._clear(point, {i, j}):
-                    continue
-                coarse = self._coarse(point, region)
-                if coarse > best_lam:
-                    best_point, best_lam = point, coarse
+        xs, ys = np.meshgrid(
+            np.linspace(low[0], high[0], PROBE),
+            np.linspace(low[1], high[1], PROBE),
+            indexing="ij",  # x outer, y inner: the scan order breaks ties
+        )
+        grid = np.column_stack([xs.ravel(), ys.ravel()])
+        gaps = np.hypot(
+            grid[:, None, 0] - centres[None, :, 0], grid[:, None, 1] - centres[None, :, 1]
+        )
+        inside = np.all(gaps <= reach + INSIDE_TOL, axis=1)
+        grid = grid[inside]
+        grid = grid[self._clear(grid, self._stayers({i, j}))]
+        for point, coarse in zip(grid, self._coarse(grid, region).tolist(), strict=True):
+            if coarse > best_lam:
+                best_point, best_lam = point, coarse
         return best_point, best_lam
 
     def _trial(self, i: str, j: str, point: np.ndarray) -> tuple[Working, str]:
@@ -265,10 +321,11 @@ class Contractor:
         _, _, _, loads = region
         layout = self.instance.relay_radios
         yaws = np.linspace(0.0, layout.period, REFINE_YAWS, endpoint=False)
+        stayers = self._stayers({i, j})
 
         def score(point: np.ndarray) -> float:
             outside = np.maximum(np.hypot(*(centres - point).T) - reach, 0.0).sum()
-            if outside > 0 or not self._clear(point, {i, j}):
+            if outside > 0 or not self._clear(point, stayers)[0]:
                 return 1.0 + outside
             # a coarse yaw grid guides the search; the point found is then checked exactly
             lam = orientation_lambda(

@@ -61,7 +61,7 @@ def worst_sector(
         own = np.where(in_sector, total, own)
     with np.errstate(divide="ignore"):
         own_lambda = 1.0 / own
-    worst = own_lambda.min(axis=-1) if own_lambda.shape[-1] else np.full(len(radio), np.inf)
+    worst = own_lambda.min(axis=-1) if own_lambda.shape[-1] else np.full(radio.shape[:-1], np.inf)
     return worst, own_lambda
 
 
@@ -78,3 +78,36 @@ def neighbourhood(position, layout, neighbours, far_alpha, loads, profile) -> Ne
         far_alpha=np.asarray(far_alpha, dtype=float).reshape(-1),
         loads=np.asarray(loads, dtype=float).reshape(-1),
     )
+
+
+def best_lambda_on_grid(
+    points: np.ndarray,
+    yaws: np.ndarray,
+    layout: RadioLayout,
+    neighbours: np.ndarray,
+    loads: np.ndarray,
+    profile: RadioProfile,
+) -> np.ndarray:
+    """For each candidate position, the best ``min_m lambda_m`` over a yaw grid.
+
+    The neighbours aim straight back (zero far-end angle). Vectorized over positions, yaws
+    and neighbours at once: this screens many candidate relay sites in one call.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(len(points),)``.
+    """
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    neighbours = np.asarray(neighbours, dtype=float).reshape(-1, 2)
+    delta = neighbours[None, :, :] - points[:, None, :]
+    bearings = np.arctan2(delta[..., 1], delta[..., 0])[:, None, :]  # (P, 1, N)
+    distances = np.hypot(delta[..., 0], delta[..., 1])[:, None, :]
+    shape = (len(points), len(yaws), len(neighbours))
+    if layout.unlimited:
+        radio, alpha = np.full(shape, -1), np.zeros(shape)
+    else:
+        radio, alpha = serving_radio(bearings, yaws[None, :, None], layout.offsets_array)
+    capacity = profile.capacity(np.broadcast_to(distances, shape), alpha, np.zeros(shape))
+    worst, _ = worst_sector(radio, capacity, np.asarray(loads, dtype=float))
+    return worst.max(axis=-1) if worst.size else np.full(len(points), np.inf)

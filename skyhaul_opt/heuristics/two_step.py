@@ -56,6 +56,7 @@ def _two_step(
             angular_seconds=time.perf_counter() - begin,
             contractions=stats.contractions,
             pairs_tried=stats.pairs_tried,
+            pairs_screened_out=stats.screened,
             candidates_tried=stats.candidates_tried,
             refined_contractions=stats.refined,
         )
