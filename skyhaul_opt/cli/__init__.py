@@ -2,7 +2,8 @@
 
 Exit codes: 0 success; 1 ``verify`` found the configuration infeasible; 2 bad input (a file,
 a field or an argument; one line on stderr, never a traceback); 3 infeasible instance or no
-configuration the verifier accepts.
+configuration the verifier accepts; 4 a plan or mission that fails its safety or format
+check (nothing is written).
 """
 
 from __future__ import annotations
@@ -12,10 +13,10 @@ import sys
 from collections.abc import Sequence
 
 from skyhaul_opt import __version__
-from skyhaul_opt.cli import capacity, migrate, plot, schema, solve, verify
+from skyhaul_opt.cli import capacity, export_mission, migrate, plot, schema, solve, verify
 from skyhaul_opt.errors import SkyhaulError
 
-COMMANDS = (solve, verify, plot, migrate, schema, capacity)
+COMMANDS = (solve, verify, plot, migrate, export_mission, schema, capacity)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -1,0 +1,90 @@
+"""``skyhaul export-mission``: one mission file per vehicle of a migration plan."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.instance import read_instance
+from skyhaul_opt.migration import read_plan
+from skyhaul_opt.missions import Home, MissionOptions, export_missions, parse_utc, write_export
+
+
+def register(commands: argparse._SubParsersAction) -> None:
+    """Add the ``export-mission`` subcommand."""
+    parser = commands.add_parser(
+        "export-mission",
+        help="write a migration plan as QGC .plan or .waypoints files, one per vehicle",
+        description="Convert a checked migration plan (skyhaul migrate) into mission files that"
+        " QGroundControl, Mission Planner, ArduPilot and PX4 accept, one per vehicle, with a"
+        " manifest (missions.json) that says how the vehicles are synchronized.",
+    )
+    parser.add_argument("instance", help="instance file (needs the GS's geodetic origin)")
+    parser.add_argument("plan", help="plan file written by skyhaul migrate")
+    parser.add_argument("--format", choices=("plan", "wpl"), default="plan", dest="file_format")
+    parser.add_argument("--firmware", choices=("ardupilot", "px4"), default="ardupilot")
+    parser.add_argument("--out", required=True, help="directory to write (created if missing)")
+    parser.add_argument(
+        "--sync",
+        choices=("utc", "hold"),
+        help="phase barriers: NAV_DELAY to UTC times (ArduPilot) or computed hold times"
+        " (default: utc when --start-utc is given for ArduPilot, else hold)",
+    )
+    parser.add_argument("--start-utc", help="UTC start of the migration, e.g. 2026-12-14T10:00:00Z")
+    parser.add_argument(
+        "--margin",
+        type=float,
+        default=5.0,
+        metavar="S",
+        help="slack added to every phase (s, at least 2; default 5)",
+    )
+    parser.add_argument(
+        "--home",
+        action="append",
+        default=[],
+        metavar="ID=LAT,LON,AMSL",
+        help="a vehicle's home, when it is not the GS take-off point or its depot slot",
+    )
+    parser.add_argument(
+        "--fence-margin", type=float, default=30.0, metavar="M", help="geofence margin (m)"
+    )
+    parser.set_defaults(run=run)
+
+
+def _home(text: str) -> tuple[str, Home]:
+    try:
+        vehicle, values = text.split("=", 1)
+        lat, lon, amsl = (float(v) for v in values.split(","))
+    except ValueError:
+        raise InputError("<argument>", "--home", f"must be ID=LAT,LON,AMSL, got {text!r}") from None
+    if not (-90 <= lat <= 90 and -180 <= lon <= 180):
+        raise InputError("<argument>", "--home", f"latitude/longitude out of range in {text!r}")
+    return vehicle, Home(lat, lon, amsl)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Export, report and write."""
+    instance = read_instance(args.instance)
+    plan = read_plan(args.plan)
+    start = parse_utc(args.start_utc) if args.start_utc else None
+    sync = args.sync or ("utc" if start is not None and args.firmware == "ardupilot" else "hold")
+    options = MissionOptions(
+        firmware=args.firmware,
+        sync=sync,
+        start_utc=start,
+        margin_s=args.margin,
+        homes=dict(_home(h) for h in args.home),
+    )
+    export = export_missions(instance, plan, args.file_format, options, args.fence_margin)
+    paths = write_export(export, args.out)
+    for warning in export.warnings:
+        print(f"warning: {warning}", file=sys.stderr)
+    sync_info = export.manifest["sync"]
+    print(f"vehicles    {len(export.missions)} ({args.firmware}, .{args.file_format})")
+    print(f"sync        {sync} (margin {args.margin:g} s per phase)")
+    for barrier in sync_info["barriers"]:
+        at = f" = {barrier['utc']}" if barrier["utc"] else ""
+        print(f"barrier     {barrier['name']}: t + {barrier['at_s']:.0f} s{at}")
+    print(f"written     {len(paths) - 1} mission files and missions.json to {args.out}")
+    return 0

@@ -1,0 +1,270 @@
+"""Export a migration plan as one mission file per vehicle, plus a manifest.
+
+Steps: re-check the plan's safety (the plan file may have been edited since it was written),
+check its timing against the instance's speeds, build every vehicle's items, check altitudes
+against the floor and ceiling (an error) and the autopilots' fence defaults (a warning), render
+the files, read every one back through the strict parser, and only then write them, each
+atomically, with ``missions.json`` last. Nothing is written when any check fails.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+from skyhaul_opt.errors import InputError, SkyhaulError
+from skyhaul_opt.fileio import atomic_write_text, dumps_json
+from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.migration.plan_file import PlanFile, trajectories
+from skyhaul_opt.migration.safety import check_separation
+from skyhaul_opt.missions.build import (
+    MissionOptions,
+    VehicleMission,
+    barriers,
+    check_plan_timing,
+    vehicle_mission,
+)
+from skyhaul_opt.missions.geodesy import LocalFrame
+from skyhaul_opt.missions.items import NAV_LAND, NAV_TAKEOFF
+from skyhaul_opt.missions.qgc_plan import plan_document, plan_text
+from skyhaul_opt.missions.strict import parse_plan, parse_wpl
+from skyhaul_opt.missions.wpl import wpl_text
+
+# ArduCopter defaults: FENCE_ALT_MAX 100 m, FENCE_RADIUS 300 m (active once the fence is enabled)
+FENCE_ALT_MAX_DEFAULT_M = 100.0
+FENCE_RADIUS_DEFAULT_M = 300.0
+ALTITUDE_TOLERANCE_M = 1e-6
+
+FileFormat = Literal["plan", "wpl"]
+SUFFIX = {"plan": ".plan", "wpl": ".waypoints"}
+SYNC_DESCRIPTION = {
+    "utc": "NAV_DELAY to absolute UTC times (ArduPilot): every vehicle waits for the clock at"
+    " each barrier. A vehicle that reaches a barrier after its time waits until the same time"
+    " the next day: abort it and re-plan.",
+    "hold": "computed hold times: start every mission at the same moment; each waypoint's hold"
+    " makes the vehicle leave when the phase's slowest vehicle is due.",
+}
+
+
+class UnsafeExportError(SkyhaulError):
+    """The plan to export is unsafe or inconsistent: nothing is written."""
+
+    exit_code = 4
+
+
+@dataclass
+class Export:
+    """What an export produced."""
+
+    missions: list[VehicleMission]
+    files: dict[str, str]  # file name -> text
+    manifest: dict
+    warnings: list[str] = field(default_factory=list)
+
+
+def _check_safety(plan: PlanFile, instance: Instance) -> None:
+    report = check_separation(trajectories(plan), instance.flight.safety_distance)
+    if not report.safe:
+        first = report.violations[0]
+        raise UnsafeExportError(
+            f"{plan.instance}: plan is unsafe: {first.first} and {first.second} come"
+            f" {first.distance:.2f} m apart at t = {first.time:.1f} s; nothing written"
+        )
+    safety = instance.flight.safety_distance
+    starts = {v.id: (v.start.x, v.start.y) for v in plan.vehicles}
+    for vehicle in plan.vehicles:
+        if not vehicle.start.on_ground:
+            continue
+        # a launch climbs at its slot as soon as its mission starts, before the start barrier
+        for other, where in starts.items():
+            if other != vehicle.id and math.dist(where, starts[vehicle.id]) < safety - 1e-9:
+                raise UnsafeExportError(
+                    f"{plan.instance}: {vehicle.id} takes off within {safety:g} m of where"
+                    f" {other} starts; nothing written"
+                )
+
+
+def _check_altitudes(mission: VehicleMission, instance: Instance, source: str) -> list[str]:
+    band = instance.altitude
+    warnings = []
+    flying = [i for i in mission.items if i.local is not None and i.command != NAV_LAND]
+    for k, item in enumerate(mission.items):
+        if item.local is None or item.command == NAV_LAND:
+            continue
+        for name, value in (
+            ("above the GS take-off point", item.local[2]),
+            ("above home", item.alt),
+        ):
+            if value > band.ceiling + ALTITUDE_TOLERANCE_M:
+                raise InputError(
+                    source,
+                    f"{mission.vehicle}.items[{k}]",
+                    f"altitude {value:.1f} m {name} is above the ceiling {band.ceiling:g} m",
+                )
+            if value < band.floor - ALTITUDE_TOLERANCE_M and item.command != NAV_TAKEOFF:
+                raise InputError(
+                    source,
+                    f"{mission.vehicle}.items[{k}]",
+                    f"altitude {value:.1f} m {name} is below the floor {band.floor:g} m",
+                )
+    highest = max(item.alt for item in flying)
+    if highest > FENCE_ALT_MAX_DEFAULT_M:
+        warnings.append(
+            f"{mission.vehicle}: climbs to {highest:.0f} m above home, over ArduCopter's default"
+            f" FENCE_ALT_MAX of {FENCE_ALT_MAX_DEFAULT_M:g} m: raise it if the fence is enabled"
+        )
+    farthest = max(math.dist(mission.home_local, item.local[:2]) for item in flying)
+    if farthest > FENCE_RADIUS_DEFAULT_M:
+        warnings.append(
+            f"{mission.vehicle}: flies {farthest:.0f} m from home, beyond ArduCopter's default"
+            f" FENCE_RADIUS of {FENCE_RADIUS_DEFAULT_M:g} m: raise it if the fence is enabled"
+        )
+    return warnings
+
+
+def export_missions(
+    instance: Instance,
+    plan: PlanFile,
+    file_format: FileFormat = "plan",
+    options: MissionOptions | None = None,
+    fence_margin_m: float = 30.0,
+) -> Export:
+    """Build, check and render the missions of every vehicle of a plan (nothing is written).
+
+    Raises
+    ------
+    InputError
+        No geodetic origin, a firmware and format or sync that do not fit, an altitude outside
+        the band, a plan that does not match the instance.
+    UnsafeExportError
+        The plan fails the independent safety check.
+    """
+    options = options or MissionOptions()
+    options.check()
+    if instance.origin is None:
+        raise InputError(
+            instance.source,
+            "origin",
+            'mission export needs the GS take-off point\'s lat, lon and AMSL (add "origin")',
+        )
+    if file_format == "wpl" and options.firmware == "px4":
+        raise InputError("<argument>", "--format", "PX4 has no WPL home row: use --format plan")
+    if plan.instance != instance.name:
+        raise InputError(
+            instance.source,
+            "name",
+            f"the plan is for instance {plan.instance!r}, not {instance.name!r}",
+        )
+    unknown = sorted(set(options.homes) - {v.id for v in plan.vehicles})
+    if unknown:
+        raise InputError("<argument>", "--home", f"no vehicle {unknown[0]!r} in the plan")
+    _check_safety(plan, instance)
+    check_plan_timing(plan, instance)
+    frame = LocalFrame(instance.origin)
+    times = barriers(plan, options)
+    missions = [vehicle_mission(v, plan, instance, frame, options, times) for v in plan.vehicles]
+
+    warnings: list[str] = []
+    files: dict[str, str] = {}
+    for mission in missions:
+        warnings += _check_altitudes(mission, instance, instance.source)
+        name = f"{mission.vehicle}{SUFFIX[file_format]}"
+        if file_format == "wpl":
+            text = wpl_text(mission)
+            parse_wpl(text, name)
+        else:
+            document = plan_document(
+                mission, frame, options.firmware, instance.flight.horizontal_speed, fence_margin_m
+            )
+            text = plan_text(document)
+            parse_plan(text, name)
+        files[name] = text
+    manifest = _manifest(instance, plan, file_format, options, times, missions, files, warnings)
+    return Export(missions, files, manifest, warnings)
+
+
+def _manifest(instance, plan, file_format, options, times, missions, files, warnings) -> dict:
+    names = list(files)
+    return {
+        "format": "skyhaul-missions",
+        "version": 1,
+        "instance": instance.name,
+        "firmware": options.firmware,
+        "file_format": file_format,
+        "origin": {
+            "lat": instance.origin.lat,
+            "lon": instance.origin.lon,
+            "amsl": instance.origin.amsl,
+        },
+        "sync": {
+            "method": options.sync,
+            "description": SYNC_DESCRIPTION[options.sync],
+            "margin_s": options.margin_s,
+            "start_utc": times[0].utc.isoformat().replace("+00:00", "Z") if times[0].utc else None,
+            "barriers": [
+                {
+                    "name": b.name,
+                    "at_s": b.at_s,
+                    "utc": b.utc.isoformat().replace("+00:00", "Z") if b.utc else None,
+                }
+                for b in times
+            ],
+        },
+        "plan_makespan_s": plan.makespan_s,
+        "vehicles": [
+            {
+                "id": m.vehicle,
+                "role": m.role,
+                "file": name,
+                "home": {"lat": m.home.lat, "lon": m.home.lon, "amsl": m.home.amsl},
+                "items": len(m.items),
+                "departures_s": [round(t, 3) for t in m.departures_s],
+            }
+            for m, name in zip(missions, names, strict=True)
+        ],
+        "notes": [
+            "Headings are compass degrees of the airframe's reference axis (the nose), from which"
+            " the radios' mounting offsets are measured: heading = (90 - yaw_deg) mod 360.",
+            "ArduCopter turns the nose toward the next waypoint in transit unless WP_YAW_BEHAVIOR"
+            " = 0; the radios are re-aimed by the final CONDITION_YAW (ArduPilot) or the"
+            " loiter's yaw (PX4) either way.",
+            f"The plan assumes {instance.flight.climb_rate:g} m/s vertical speed: set"
+            " WPNAV_SPEED_UP/DN (ArduPilot) or MPC_Z_V_AUTO_UP/DN (PX4) to at least that.",
+            "Frame-3 altitudes are above each vehicle's home; give --home for a vehicle whose"
+            " home is not the GS take-off point (or its depot slot) so they are corrected.",
+        ],
+        "warnings": warnings,
+    }
+
+
+def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path]:
+    """Write every mission file, then the manifest, each atomically; return the paths."""
+    out = Path(directory)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name, text in export.files.items():
+        atomic_write_text(out / name, text)
+        paths.append(out / name)
+    atomic_write_text(out / "missions.json", dumps_json(export.manifest))
+    paths.append(out / "missions.json")
+    return paths
+
+
+def parse_utc(text: str) -> dt.datetime:
+    """An ISO 8601 UTC time (``2026-12-14T10:00:00Z``) as an aware datetime."""
+    try:
+        value = dt.datetime.fromisoformat(text.replace("Z", "+00:00"))
+    except ValueError:
+        raise InputError(
+            "<argument>", "--start-utc", f"must be ISO 8601 like 2026-12-14T10:00:00Z, got {text!r}"
+        ) from None
+    if value.tzinfo is None or value.utcoffset() != dt.timedelta(0):
+        raise InputError("<argument>", "--start-utc", f"must be in UTC (end with Z), got {text!r}")
+    return value
+
+
+__all__ = ["Export", "UnsafeExportError", "export_missions", "parse_utc", "write_export"]

@@ -1,0 +1,125 @@
+"""Export refuses what cannot be flown safely: one-line errors, and nothing written."""
+
+from __future__ import annotations
+
+import dataclasses
+import datetime as dt
+from pathlib import Path
+
+import pytest
+
+from skyhaul_opt.cli import main
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.migration import plan_migration
+from skyhaul_opt.migration.plan_file import PlanFile, plan_document
+from skyhaul_opt.missions import Home, MissionOptions, export_missions
+from skyhaul_opt.missions.export import UnsafeExportError
+
+PAPER = Path(__file__).resolve().parents[2] / "instances" / "paper"
+START = dt.datetime(2026, 12, 14, 10, 0, 0, tzinfo=dt.UTC)
+
+
+def relay_id(plan):
+    """The id of the plan's (only) relay."""
+    return next(v.id for v in plan.vehicles if v.role == "relay")
+
+
+@pytest.mark.parametrize(
+    ("file_format", "options", "field"),
+    [
+        ("wpl", MissionOptions("px4"), "--format"),
+        ("plan", MissionOptions("px4", "utc", START), "--sync"),
+        ("plan", MissionOptions("ardupilot", "utc"), "--start-utc"),
+        ("plan", MissionOptions("ardupilot", "hold", margin_s=1.0), "--margin"),
+        ("plan", MissionOptions("ardupilot", "hold", margin_s=float("nan")), "--margin"),
+        ("plan", MissionOptions(homes={"nobody": Home(40, -74, 0)}), "--home"),
+    ],
+)
+def test_combinations_the_autopilots_cannot_fly_are_refused(exp3, file_format, options, field):
+    """PX4 with WPL or UTC delays, UTC without a start, a short margin, an unknown home."""
+    instance, plan, _ = exp3
+    with pytest.raises(InputError) as caught:
+        export_missions(instance, plan, file_format, options)
+    assert caught.value.path == field
+    assert "\n" not in str(caught.value)
+
+
+def test_an_instance_without_origin_is_refused_by_name(exp3):
+    """Mission export needs the GS's geodetic origin; the error names the field."""
+    instance, plan, _ = exp3
+    bare = dataclasses.replace(instance, origin=None)
+    with pytest.raises(InputError, match="origin: mission export needs"):
+        export_missions(bare, plan)
+
+
+def test_a_plan_for_another_instance_is_refused(exp3):
+    """The plan records its instance's name; exporting it with another instance fails."""
+    instance, plan, _ = exp3
+    other = dataclasses.replace(instance, name="someone-else")
+    with pytest.raises(InputError, match="the plan is for instance 'exp3-after'"):
+        export_missions(other, plan)
+
+
+def test_a_low_home_pushes_the_relative_altitude_over_the_ceiling(exp3):
+    """A home 70 m below the origin makes the 70 m layer 140 m above home: refused."""
+    instance, plan, _ = exp3
+    relay = relay_id(plan)
+    home = Home(instance.origin.lat, instance.origin.lon, instance.origin.amsl - 70.0)
+    with pytest.raises(InputError, match="above home is above the ceiling 120 m"):
+        export_missions(instance, plan, options=MissionOptions(homes={relay: home}))
+
+
+def test_a_high_home_pushes_the_relative_altitude_under_the_floor(exp3):
+    """A home 40 m above the origin leaves the 60 m operating altitude 20 m above it: refused."""
+    instance, plan, _ = exp3
+    relay = relay_id(plan)
+    home = Home(instance.origin.lat, instance.origin.lon, instance.origin.amsl + 40.0)
+    with pytest.raises(InputError, match="below the floor 30 m"):
+        export_missions(instance, plan, options=MissionOptions(homes={relay: home}))
+
+
+def test_a_corrected_home_lowers_every_relative_altitude_by_its_elevation(exp3):
+    """With a home 10 m higher than the origin, frame-3 altitudes are 10 m lower."""
+    instance, plan, _ = exp3
+    relay = relay_id(plan)
+    home = Home(instance.origin.lat, instance.origin.lon, instance.origin.amsl + 10.0)
+    plain = export_missions(instance, plan).missions
+    lifted = export_missions(instance, plan, options=MissionOptions(homes={relay: home})).missions
+    a = next(m for m in plain if m.vehicle == relay)
+    b = next(m for m in lifted if m.vehicle == relay)
+    for x, y in zip(a.items, b.items, strict=True):
+        if x.local is not None:
+            assert y.alt == pytest.approx(x.alt - 10.0)
+
+
+def test_fence_defaults_are_warned_about(exp3, exp3_configurations):
+    """Beyond ArduCopter's default FENCE_RADIUS (300 m) or FENCE_ALT_MAX (100 m): a warning."""
+    instance, plan, _ = exp3
+    export = export_missions(instance, plan)
+    assert [w for w in export.warnings if "FENCE_RADIUS" in w]  # the apps fly 360 m out
+    assert not [w for w in export.warnings if "FENCE_ALT_MAX" in w]
+    assert export.manifest["warnings"] == export.warnings
+    after, old, new = exp3_configurations
+    high = dataclasses.replace(after, altitude=dataclasses.replace(after.altitude, operating=95.0))
+    document = plan_document(plan_migration(high, old, new))
+    export = export_missions(high, PlanFile.model_validate(document))
+    assert [w for w in export.warnings if "FENCE_ALT_MAX" in w]  # the relay's layer is 105 m
+
+
+def test_a_tampered_unsafe_plan_is_refused_and_nothing_is_written(exp3, tmp_path, capsys):
+    """Putting an app on the relay's path fails the re-check; the CLI writes no file."""
+    instance, plan, _ = exp3
+    broken = plan.model_copy(deep=True)
+    relay = next(v for v in broken.vehicles if v.role == "relay")
+    app = next(v for v in broken.vehicles if v.role == "application")
+    app.trajectory = [list(row) for row in relay.trajectory]
+    with pytest.raises(UnsafeExportError, match="nothing written"):
+        export_missions(instance, broken)
+    path = tmp_path / "plan.json"
+    path.write_text(broken.model_dump_json())
+    out = tmp_path / "out"
+    code = main(["export-mission", str(PAPER / "exp3-after.json"), str(path), "--out", str(out)])
+    assert code == 4
+    assert not out.exists()
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "come 0.00 m apart" in err
