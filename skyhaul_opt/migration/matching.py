@@ -117,7 +117,7 @@ def _perfect_at(cost: np.ndarray, threshold: float) -> np.ndarray | None:
 
 
 def bottleneck_threshold(cost: np.ndarray) -> Matching:
-    """Bottleneck-optimal perfect matching by threshold binary search (Hopcroft-Karp).
+    """Bottleneck-optimal perfect matching by threshold binary search (max-flow per step).
 
     Parameters
     ----------
