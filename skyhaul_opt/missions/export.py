@@ -31,13 +31,14 @@ from skyhaul_opt.missions.build import (
 from skyhaul_opt.missions.geodesy import LocalFrame
 from skyhaul_opt.missions.items import NAV_LAND, NAV_TAKEOFF
 from skyhaul_opt.missions.qgc_plan import plan_document, plan_text
-from skyhaul_opt.missions.strict import parse_plan, parse_wpl
+from skyhaul_opt.missions.strict import ParsedItem, parse_plan, parse_wpl
 from skyhaul_opt.missions.wpl import wpl_text
 
 # ArduCopter defaults: FENCE_ALT_MAX 100 m, FENCE_RADIUS 300 m (active once the fence is enabled)
 FENCE_ALT_MAX_DEFAULT_M = 100.0
 FENCE_RADIUS_DEFAULT_M = 300.0
 ALTITUDE_TOLERANCE_M = 1e-6
+ROUND_TRIP_TOLERANCE = 1e-8
 
 FileFormat = Literal["plan", "wpl"]
 SUFFIX = {"plan": ".plan", "wpl": ".waypoints"}
@@ -175,16 +176,38 @@ def export_missions(
         name = f"{mission.vehicle}{SUFFIX[file_format]}"
         if file_format == "wpl":
             text = wpl_text(mission)
-            parse_wpl(text, name)
+            parsed = parse_wpl(text, name)[1:]  # row 0 is the home position
         else:
             document = plan_document(
                 mission, frame, options.firmware, instance.flight.horizontal_speed, fence_margin_m
             )
             text = plan_text(document)
-            parse_plan(text, name)
+            parsed = parse_plan(text, name)[0]
+        _check_round_trip(mission, parsed, name)
         files[name] = text
     manifest = _manifest(instance, plan, file_format, options, times, missions, files, warnings)
     return Export(missions, files, manifest, warnings)
+
+
+def _check_round_trip(mission: VehicleMission, parsed: list[ParsedItem], name: str) -> None:
+    """The file, read back strictly, must say exactly what was built (to 1e-8)."""
+    if len(parsed) != len(mission.items):
+        raise UnsafeExportError(
+            f"{name}: reads back {len(parsed)} items, built {len(mission.items)}: not written"
+        )
+    for k, (built, read) in enumerate(zip(mission.items, parsed, strict=True)):
+        same = (built.command, built.frame) == (read.command, read.frame) and all(
+            abs(a - b) <= ROUND_TRIP_TOLERANCE
+            for a, b in zip(
+                (*built.params, built.lat, built.lon, built.alt),
+                (*read.params, read.x, read.y, read.z),
+                strict=True,
+            )
+        )
+        if not same:
+            raise UnsafeExportError(
+                f"{name}: item {k} reads back as {read}, built {built}: not written"
+            )
 
 
 def _manifest(instance, plan, file_format, options, times, missions, files, warnings) -> dict:

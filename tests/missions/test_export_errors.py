@@ -123,3 +123,33 @@ def test_a_tampered_unsafe_plan_is_refused_and_nothing_is_written(exp3, tmp_path
     assert not out.exists()
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "come 0.00 m apart" in err
+
+
+@pytest.mark.parametrize("file_format", ["wpl", "plan"])
+def test_a_file_that_does_not_read_back_as_built_is_refused(exp3, monkeypatch, file_format):
+    """A writer that alters one coordinate (still a valid file) is caught by the read-back."""
+    from skyhaul_opt.missions import export as export_module
+
+    instance, plan, _ = exp3
+    if file_format == "wpl":
+        honest = export_module.wpl_text
+
+        def shifted(mission):
+            lines = honest(mission).splitlines(keepends=True)
+            fields = lines[2].split("\t")  # the takeoff row
+            fields[8] = f"{float(fields[8]) + 1e-6:.8f}"  # about 11 cm north
+            lines[2] = "\t".join(fields)
+            return "".join(lines)
+
+        monkeypatch.setattr(export_module, "wpl_text", shifted)
+    else:
+        honest = export_module.plan_document
+
+        def shifted(*args, **kwargs):
+            document = honest(*args, **kwargs)
+            document["mission"]["items"][0]["params"][6] += 0.5
+            return document
+
+        monkeypatch.setattr(export_module, "plan_document", shifted)
+    with pytest.raises(UnsafeExportError, match="reads back"):
+        export_missions(instance, plan, file_format, MissionOptions())
