@@ -19,17 +19,13 @@ Options: ``--instances N`` per size (default 10), ``--sizes 5 10 20 40``.
 from __future__ import annotations
 
 import argparse
-import csv
-import datetime
-import os
-import platform
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+from _common import provenance, write_csv
 
 from skyhaul_opt.errors import NoSolutionError
 from skyhaul_opt.fileio import atomic_write_text
@@ -40,15 +36,6 @@ from skyhaul_opt.verifier import verify
 
 OUT = Path(__file__).resolve().parent / "results" / "heuristics"
 METHODS = ("two-step", "air-part", "maxcap", "steiner-mst", "min-drone")
-
-
-def _commit() -> str:
-    try:
-        return subprocess.run(
-            ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
 
 
 def run(sizes, count, gs_radios, seed, demand):
@@ -109,8 +96,7 @@ def report(rows, args) -> str:
         "",
         f"- command: `python benchmarks/heuristics_speed.py --instances {args.instances}"
         f" --sizes {' '.join(map(str, args.sizes))}`",
-        f"- commit {_commit()}, {datetime.date.today().isoformat()}, {os.cpu_count()} cores,"
-        f" {platform.python_implementation()} {platform.python_version()}",
+        f"- {provenance()}",
         "- instances: applications scattered in a 900 m disc, 3-radio relays; series `unlimited`"
         " (the paper's GS, 100-1000 Mbps) and `3` (a GS with three radios, 10-60 Mbps so that"
         " its sectors can carry every session)",
@@ -191,11 +177,7 @@ def main() -> int:
         "sessions_per_sector",
         "radial_relays_per_sector",
     ]
-    with open(OUT / "results.csv.tmp", "w", newline="") as stream:
-        writer = csv.writer(stream)
-        writer.writerow(header)
-        writer.writerows(rows)
-    os.replace(OUT / "results.csv.tmp", OUT / "results.csv")
+    write_csv(OUT / "results.csv", header, rows)
     print(text)
     return 0
 

@@ -17,17 +17,13 @@ smallest instances only).
 from __future__ import annotations
 
 import argparse
-import csv
-import datetime
-import os
-import platform
 import statistics
-import subprocess
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+from _common import provenance, write_csv
 
 from skyhaul_opt.fileio import atomic_write_text
 from skyhaul_opt.formulations.dcr_pyomo import build_pyomo_model
@@ -121,15 +117,6 @@ def run_instance(name, apps, radios, time_limit, repeats):
     return row
 
 
-def _commit() -> str:
-    try:
-        return subprocess.run(
-            ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True, check=True
-        ).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
 def report(rows, args) -> str:
     """The Markdown report."""
     lines = [
@@ -137,8 +124,7 @@ def report(rows, args) -> str:
         "",
         f"- command: `python benchmarks/milp_build_speed.py --time-limit {args.time_limit:g}"
         f" --repeats {args.repeats}{' --quick' if args.quick else ''}`",
-        f"- commit {_commit()}, {datetime.date.today().isoformat()}, {os.cpu_count()} cores,"
-        f" {platform.python_implementation()} {platform.python_version()}, HiGHS threads 2",
+        f"- {provenance()}, HiGHS threads 2",
         "- model: minimum relays at lambda = 1 on the default grid (polar 50 m / 15 deg, segment"
         " points every 50 m, 150 m corridor, 6 yaws per period), no seeds",
         "- build and handoff: median of the repetitions; solve: one run per path",
@@ -196,11 +182,7 @@ def main() -> int:
     OUT.mkdir(parents=True, exist_ok=True)
     text = report(rows, args)
     atomic_write_text(OUT / "report.md", text)
-    with open(OUT / "results.csv.tmp", "w", newline="") as stream:
-        writer = csv.DictWriter(stream, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-    os.replace(OUT / "results.csv.tmp", OUT / "results.csv")
+    write_csv(OUT / "results.csv", list(rows[0]), [list(r.values()) for r in rows])
     print()
     print(text)
     return 0
