@@ -156,12 +156,29 @@ class SectorPlanner:
             short = [k for k, p in enumerate(plans) if not self.interior_ok(k, p)]
             shares = self.shares(plans)
             if not short and shares.sum() <= 1.0 + 1e-12:
-                return plans
+                return self._fewer_hops(plans)
             k = short[0] if short else int(np.argmax(shares))
             if plans[k].hops >= limit[k]:
                 return None
             plans[k] = ChainPlan(plans[k].hops + 1, plans[k].side)
         return None
+
+    def _fewer_hops(self, plans: list[ChainPlan]) -> list[ChainPlan]:
+        """Take hops away while the sector still carries every session.
+
+        The relaxation prices every first hop as a zig-zag one, ``delta`` off the application's
+        bearing; a chain of one hop is straight, so rounding can leave a hop too many (for
+        example a relay for an application the GS reaches directly).
+        """
+        plans = list(plans)
+        for k in range(len(plans)):
+            while plans[k].hops > 1:
+                fewer = ChainPlan(plans[k].hops - 1, plans[k].side)
+                trial = [*plans[:k], fewer, *plans[k + 1 :]]
+                if not self.interior_ok(k, fewer) or self.shares(trial).sum() > 1.0 + 1e-12:
+                    break
+                plans[k] = fewer
+        return plans
 
 
 def yaw_candidates(instance: Instance, step_deg: float) -> np.ndarray:

@@ -149,3 +149,25 @@ def test_disc_intersection_vertices_by_hand():
     assert len(contraction_points(far, np.array([1.0, 1.0, 1.0]))) == 0
     nested = contraction_points(np.array([[0.0, 0.0], [0.1, 0.0]]), np.array([5.0, 1.0]))
     assert len(nested) == 1 and np.hypot(*(nested[0] - [0.1, 0.0])) <= 1.0 + 1e-9
+
+
+@pytest.mark.parametrize("radios", [2, 3])
+def test_an_application_the_gs_reaches_directly_gets_no_relay(radios):
+    """Rounding the zig-zag relaxation up must not leave a relay where one hop suffices.
+
+    A 357 Mbps application 250 m away is inside the aligned range (about 338 m): MinDrone
+    carries it at lambda = 1, and so must the radial step (found by the small suite).
+    """
+    document = {
+        "name": "direct",
+        "radio_profile": "wap60g-paper",
+        "ground_station": {"radios": radios},
+        "relays": {"radios": radios},
+        "applications": [{"id": "A1", "x": 248.554, "y": -30.027, "demand_mbps": 357}],
+    }
+    instance = instance_from_document(document)
+    _, direct = solve(instance, "min-drone", target_lambda=1.0)
+    assert direct.feasible
+    for method in ("two-step", "air-part", "maxcap"):
+        solution, report = solve(instance, method, target_lambda=1.0)
+        assert report.feasible and solution.configuration.relay_count == 0, method
