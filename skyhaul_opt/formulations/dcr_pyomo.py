@@ -40,6 +40,7 @@ Constraints and the paper's equations:
 ``aim[a]``              an application with two sessions aims at one neighbour
 ``separation[p,q]``     ``u[p] + u[q] <= 1`` for sites closer than the safety distance
 ``fleet``               ``sum_p u[p] <=`` the fleet size (and the budget)
+``relay_floor``         ``sum_p u[p] >=`` a proven lower bound (optional, min-relay only)
 ======================  ==========================================================
 
 Objective: ``min sum_p u[p]`` at ``lam = target`` (the paper's DCR), or ``max lam`` with at
@@ -98,7 +99,12 @@ class PyomoDCR:
     columns: ColumnLayout
 
 
-def build_pyomo_model(tables: Tables, variant: Variant, relay_limit: int | None = None) -> PyomoDCR:
+def build_pyomo_model(
+    tables: Tables,
+    variant: Variant,
+    relay_limit: int | None = None,
+    relay_floor: int | None = None,
+) -> PyomoDCR:
     """The DCR MILP as a Pyomo ``ConcreteModel``.
 
     Parameters
@@ -109,6 +115,8 @@ def build_pyomo_model(tables: Tables, variant: Variant, relay_limit: int | None 
         Fixed-``lambda`` or budget, splittable or not.
     relay_limit
         Allow at most this many relays (e.g. the relays of a seed).
+    relay_floor
+        A proven lower bound on the relays (minimum-relay variant only).
 
     Returns
     -------
@@ -268,6 +276,9 @@ def build_pyomo_model(tables: Tables, variant: Variant, relay_limit: int | None 
     limit = fleet_limit(tables, variant, relay_limit)
     if limit is not None:
         m.fleet = pyo.Constraint(expr=sum(m.u[p] for p in m.P) <= limit)
+
+    if relay_floor is not None and not budget and relay_floor > 0:
+        m.relay_floor = pyo.Constraint(expr=sum(m.u[p] for p in m.P) >= relay_floor)
 
     if budget:
         m.satisfaction = pyo.Objective(expr=m.lam, sense=pyo.maximize)

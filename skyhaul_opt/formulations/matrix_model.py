@@ -72,7 +72,10 @@ class _Rows:
 
 
 def build_matrix_model(
-    tables: Tables, variant: Variant, relay_limit: int | None = None
+    tables: Tables,
+    variant: Variant,
+    relay_limit: int | None = None,
+    relay_floor: int | None = None,
 ) -> MatrixModel:
     """Assemble the MILP of DESIGN §3 from the tables.
 
@@ -84,6 +87,9 @@ def build_matrix_model(
         Fixed-``lambda`` or budget, splittable or not.
     relay_limit
         Allow at most this many relays (e.g. the relays of a seed).
+    relay_floor
+        A proven lower bound on the relays (minimum-relay variant only): the row
+        ``sum relays >= relay_floor`` lets the solver prove optimality as soon as it meets it.
 
     Returns
     -------
@@ -292,6 +298,18 @@ def build_matrix_model(
         site_cols = z_index[site_z]
         rows.block(
             "fleet", 1, np.zeros(len(site_cols)), site_cols, np.ones(len(site_cols)), -np.inf, limit
+        )
+
+    if relay_floor is not None and not budget and relay_floor > 0:
+        site_cols = z_index[site_z]
+        rows.block(
+            "relay floor",
+            1,
+            np.zeros(len(site_cols)),
+            site_cols,
+            np.ones(len(site_cols)),
+            relay_floor,
+            np.inf,
         )
 
     matrix = coo_matrix(

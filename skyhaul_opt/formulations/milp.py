@@ -10,6 +10,7 @@ Build, handoff and solve times are measured separately and recorded in the stati
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -53,6 +54,11 @@ class MilpOptions:
         Write the model (``.mps`` or ``.lp``) and its variable map here.
     relay_limit
         Consider only solutions with at most this many relays.
+    lower_bounds
+        Minimum-relay variant: compute the chain bound and the grid Steiner optimum on this
+        very discretization (both proven lower bounds for the MILP, see
+        :mod:`skyhaul_opt.bounds`) and add the larger as the row ``sum relays >= floor``, so
+        that HiGHS proves optimality as soon as an incumbent meets it.
     """
 
     grid: GridParameters = field(default_factory=GridParameters)
@@ -64,6 +70,7 @@ class MilpOptions:
     seeds: tuple[Configuration, ...] = ()
     write_model: str | None = None
     relay_limit: int | None = None
+    lower_bounds: bool = False
     report: Callable[[str], None] | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
@@ -88,6 +95,7 @@ class MilpOptions:
             "threads": s.threads,
             "seeds": len(self.seeds),
             "relay_limit": self.relay_limit,
+            "lower_bounds": self.lower_bounds,
         }
 
     @property
@@ -112,6 +120,29 @@ def _usable_seeds(instance, seeds, variant):
     else:
         found.sort(key=lambda item: item[0].relay_count)
     return found
+
+
+def _relay_floor(instance: Instance, options: MilpOptions, grid) -> dict:
+    """The proven lower bounds on this grid, and the floor they give (empty when not asked)."""
+    if not options.lower_bounds:
+        return {}
+    from skyhaul_opt.bounds import chain_lower_bound
+    from skyhaul_opt.formulations.steiner import grid_steiner
+
+    chain = chain_lower_bound(instance)
+    steiner = grid_steiner(instance, options.grid, options.settings, discretization=grid)
+    proven = steiner.relays if steiner.status == "optimal" else None
+    # an unproven Steiner run still has a valid dual bound
+    steiner_bound = proven if proven is not None else steiner.bound
+    candidates = [v for v in (chain, steiner_bound) if v is not None and math.isfinite(v)]
+    return {
+        "chain_bound": chain,
+        "grid_steiner_status": steiner.status,
+        "grid_steiner_relays": steiner.relays,
+        "grid_steiner_bound": steiner.bound,
+        "grid_steiner_seconds": steiner.seconds,
+        "relay_floor": math.ceil(max(candidates) - 1e-6) if candidates else None,
+    }
 
 
 def solve_milp(
@@ -162,15 +193,17 @@ def solve_milp(
     tables = build_tables(instance, grid, variant.target, relay_limit)
     tables_seconds = time.perf_counter() - begin
     sizes = tables.sizes()
+    floor = _relay_floor(instance, options, grid) if variant.target is not None else {}
 
     build = options.effective_build
     begin = time.perf_counter()
-    matrix = build_matrix_model(tables, variant, relay_limit)
+    relay_floor = floor.get("relay_floor")
+    matrix = build_matrix_model(tables, variant, relay_limit, relay_floor)
     built = None
     if build == "pyomo":
         from skyhaul_opt.formulations.dcr_pyomo import build_pyomo_model
 
-        built = build_pyomo_model(tables, variant, relay_limit)
+        built = build_pyomo_model(tables, variant, relay_limit, relay_floor)
     build_seconds = time.perf_counter() - begin
     sizes.update(
         variables=matrix.shape[1],
@@ -222,6 +255,7 @@ def solve_milp(
         "model": sizes,
         "reductions": tables.reductions,
         "grid": grid.record(),
+        **floor,
     }
     if outcome.values is None:
         what = (

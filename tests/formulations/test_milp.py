@@ -221,3 +221,38 @@ def test_highs_really_receives_the_warm_start(paper_instances, capfd, build):
     log = capfd.readouterr().out
     assert "MIP start solution is feasible" in log
     assert out.statistics["objective"] == 1
+
+
+@pytest.mark.parametrize("build", ["matrix", "pyomo"])
+@pytest.mark.parametrize("name", ["exp1-near", "exp3-before", "exp2"])
+def test_the_lower_bound_floor_keeps_the_optimum(name, build, paper_instances):
+    """lower_bounds adds proven bounds only: same optimum, floor <= optimum, bounds recorded."""
+    instance = paper_instances[name]
+    plain = solve_milp(instance, 1.0, MilpOptions(grid=COARSE, settings=QUIET, build=build))
+    floored = solve_milp(
+        instance, 1.0, MilpOptions(grid=COARSE, settings=QUIET, build=build, lower_bounds=True)
+    )
+    stats = floored.statistics
+    assert plain.statistics["status"] == stats["status"] == "optimal"
+    assert floored.configuration.relay_count == plain.configuration.relay_count
+    assert stats["chain_bound"] <= stats["relay_floor"] <= floored.configuration.relay_count
+    assert stats["grid_steiner_status"] == "optimal"
+    assert stats["grid_steiner_relays"] <= floored.configuration.relay_count
+    assert verify(instance, floored.configuration, target=1.0).feasible
+
+
+def test_a_floor_is_a_constraint_of_the_model(paper_instances):
+    """The floor row is really in the model: a floor above the optimum makes it worse."""
+    from skyhaul_opt.formulations.grid import discretize
+    from skyhaul_opt.formulations.highs_backend import solve_matrix_model
+    from skyhaul_opt.formulations.matrix_model import build_matrix_model
+    from skyhaul_opt.formulations.tables import build_tables
+    from skyhaul_opt.formulations.variant import Variant
+
+    instance = paper_instances["exp1-near"]
+    tables = build_tables(instance, discretize(instance, COARSE), 1.0, None)
+    variant = Variant(1.0)
+    free = solve_matrix_model(build_matrix_model(tables, variant), QUIET)
+    floored = solve_matrix_model(build_matrix_model(tables, variant, relay_floor=2), QUIET)
+    assert round(free.objective) == 1
+    assert floored.status == "optimal" and round(floored.objective) == 2
