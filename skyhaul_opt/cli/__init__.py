@@ -13,10 +13,20 @@ import sys
 from collections.abc import Sequence
 
 from skyhaul_opt import __version__
-from skyhaul_opt.cli import capacity, export_mission, migrate, plot, schema, solve, verify
+from skyhaul_opt.cli import (
+    bench,
+    capacity,
+    export_mission,
+    generate,
+    migrate,
+    plot,
+    schema,
+    solve,
+    verify,
+)
 from skyhaul_opt.errors import SkyhaulError
 
-COMMANDS = (solve, verify, plot, migrate, export_mission, schema, capacity)
+COMMANDS = (solve, verify, plot, migrate, export_mission, generate, bench, schema, capacity)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -1,0 +1,126 @@
+"""``skyhaul bench gap``: every heuristic against the exact MILP and the bounds, per instance.
+
+For each instance:
+
+1. the heuristics and baselines (``two-step``, ``air-part``, ``maxcap`` at ``lambda = 1``;
+   ``steiner-mst`` and ``min-drone``, which measure their ``lambda``) run through the verifier;
+2. the MILP runs at ``lambda = 1`` on a grid **seeded with every heuristic's relay positions and
+   yaws** (``MilpOptions.seeds``), so its optimum is never worse than a heuristic's and the gap
+   is honest; its relay count is capped by the best seed, and the chain bound and the grid
+   Steiner optimum on the same grid are added as a floor (``MilpOptions.lower_bounds``);
+3. the bounds: the chain bound, the Steiner-MST relay count and the grid Steiner optimum
+   (:mod:`skyhaul_opt.bounds` says which are lower bounds for what).
+
+The gap of a heuristic is its relays minus the MILP's (absolute, and relative to the MILP's
+when that is positive); it is exact only where the MILP proved optimality.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import partial
+from pathlib import Path
+
+from skyhaul_opt.benchmarking.runner import TaskResult
+from skyhaul_opt.benchmarking.tasks import MethodRun, run_method
+from skyhaul_opt.bounds import chain_lower_bound
+from skyhaul_opt.formulations.highs_backend import SolverSettings
+from skyhaul_opt.instance import read_instance
+
+MIN_RELAY_METHODS = ("two-step", "air-part", "maxcap")
+MEASURING_METHODS = ("steiner-mst", "min-drone")
+FIELDS = (
+    "instance",
+    "apps",
+    "relay_radios",
+    "method",
+    "status",
+    "relays",
+    "lambda",
+    "satisfaction",
+    "gap_relays",
+    "gap_pct",
+    "optimal_relays",
+    "milp_status",
+    "milp_relays",
+    "milp_bound",
+    "chain_bound",
+    "steiner_mst_relays",
+    "grid_steiner",
+    "grid_steiner_status",
+)
+TIME_FIELDS = ("method", "seconds")
+
+
+@dataclass(frozen=True)
+class GapParameters:
+    """Parameters of a gap run (recorded in the report)."""
+
+    time_limit: float = 60.0
+    threads: int = 1
+
+
+def _gap(run: MethodRun, milp: MethodRun) -> tuple[int | None, float | None, bool | None]:
+    if run.relays is None or milp.relays is None:
+        return None, None, None
+    gap = run.relays - milp.relays
+    pct = 100.0 * gap / milp.relays if milp.relays > 0 else (0.0 if gap == 0 else math.inf)
+    return gap, pct, gap == 0
+
+
+def gap_task(path: Path, parameters: GapParameters) -> TaskResult:
+    """All methods, the seeded MILP and the bounds on one instance."""
+    instance = read_instance(path)
+    runs = [run_method(instance, m, 1.0) for m in MIN_RELAY_METHODS]
+    runs += [run_method(instance, m) for m in MEASURING_METHODS]
+    seeds = tuple(r.configuration for r in runs if r.configuration is not None)
+    settings = SolverSettings(time_limit=parameters.time_limit, threads=parameters.threads)
+    milp = run_method(
+        instance, "milp", 1.0, {"seeds": seeds, "lower_bounds": True, "settings": settings}
+    )
+    stats = milp.statistics or {}
+    floor = stats.get("relay_floor")
+    bound = stats.get("bound")
+    bounds = [v for v in (bound, floor) if v is not None and math.isfinite(v)]
+    proven = stats.get("status") == "optimal" or (
+        milp.relays is not None and floor is not None and milp.relays <= floor
+    )
+    steiner_mst = next(r for r in runs if r.method == "steiner-mst")
+    common = {
+        "instance": instance.name,
+        "apps": len(instance.applications),
+        "relay_radios": instance.relay_radios.count,
+        "milp_status": ("optimal" if proven else stats.get("status", milp.status)),
+        "milp_relays": milp.relays,
+        "milp_bound": max(bounds) if bounds else None,
+        "chain_bound": chain_lower_bound(instance),
+        "steiner_mst_relays": steiner_mst.relays,
+        "grid_steiner": stats.get("grid_steiner_relays"),
+        "grid_steiner_status": stats.get("grid_steiner_status"),
+    }
+    rows = []
+    for run in [*runs, milp]:
+        gap, pct, optimal = (
+            _gap(run, milp) if run.method in (*MIN_RELAY_METHODS, "milp") else (None, None, None)
+        )
+        rows.append(
+            {
+                **common,
+                "method": run.method,
+                "status": run.status,
+                "relays": run.relays,
+                "lambda": run.lam,
+                "satisfaction": run.satisfaction,
+                "gap_relays": gap,
+                "gap_pct": pct,
+                "optimal_relays": optimal if proven else None,
+            }
+        )
+    times = [{"method": r.method, "seconds": r.seconds} for r in [*runs, milp]]
+    return TaskResult(rows, times)
+
+
+def gap_work(parameters: GapParameters):
+    """The picklable task function of a gap run."""
+    return partial(gap_task, parameters=parameters)

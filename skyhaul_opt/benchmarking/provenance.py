@@ -1,0 +1,39 @@
+"""What every benchmark report records: the commit, the date and the machine."""
+
+from __future__ import annotations
+
+import datetime
+import os
+import platform
+import subprocess
+from pathlib import Path
+
+
+def commit(where: Path | None = None) -> str:
+    """Short hash of the checked-out commit (``-dirty`` with local changes), or ``unknown``."""
+    try:
+        head = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"],
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=where,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            ["git", "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=where,
+        ).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+    return f"{head}-dirty" if dirty else head
+
+
+def provenance() -> str:
+    """``commit abc1234, 2026-12-13, 2 cores, CPython 3.11.7``."""
+    return (
+        f"commit {commit()}, {datetime.date.today().isoformat()}, {os.cpu_count()} cores,"
+        f" {platform.python_implementation()} {platform.python_version()}"
+    )

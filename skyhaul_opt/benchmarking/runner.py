@@ -1,0 +1,78 @@
+"""Run one task per instance, in a process pool, with a progress bar and resumable results."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+
+from tqdm import tqdm
+
+from skyhaul_opt.benchmarking.results_file import ResultsFile
+
+
+@dataclass(frozen=True)
+class TaskResult:
+    """What one task produced: deterministic result rows and (not reproducible) timings."""
+
+    rows: list[dict]
+    times: list[dict]
+
+
+def run_tasks(
+    paths: Sequence[Path],
+    work: Callable[[Path], TaskResult],
+    results: ResultsFile,
+    times: ResultsFile,
+    jobs: int = 1,
+    progress: bool = True,
+) -> tuple[list[dict[str, str]], list[dict[str, str]]]:
+    """Run ``work`` on every instance not already in ``results``; return both files' rows.
+
+    Parameters
+    ----------
+    paths
+        Instance files; a task's key is the file name.
+    work
+        The task, a picklable module-level function (it runs in worker processes).
+    results, times
+        Where the rows and timings go, appended as each task finishes.
+    jobs
+        Worker processes (1: run in this process).
+    progress
+        Show a progress bar with the ETA on stderr.
+    """
+    order = [p.name for p in paths]
+    done = results.completed()
+    timed = times.completed()
+    todo = [p for p in paths if p.name not in done]
+    bar = tqdm(
+        total=len(paths),
+        initial=len(paths) - len(todo),
+        disable=not progress,
+        file=sys.stderr,
+        unit="inst",
+        dynamic_ncols=True,
+    )
+
+    def record(path: Path, outcome: TaskResult) -> None:
+        if path.name not in timed:
+            times.append(path.name, outcome.times)
+        results.append(path.name, outcome.rows)
+        bar.set_postfix_str(path.name, refresh=False)
+        bar.update(1)
+
+    try:
+        if jobs <= 1:
+            for path in todo:
+                record(path, work(path))
+        else:
+            with ProcessPoolExecutor(max_workers=jobs) as pool:
+                futures = {pool.submit(work, path): path for path in todo}
+                for future in as_completed(futures):
+                    record(futures[future], future.result())
+    finally:
+        bar.close()
+    return results.finalize(order), times.finalize(order)

@@ -1,0 +1,46 @@
+"""``skyhaul bench sim``: the paper's Fig. "Simulation results for baselines and SkyHaul".
+
+Per instance, Steiner-MST (which ignores demands: its traffic satisfaction is whatever the
+verifier measures), MaxCap, Air-Part and SkyHaul's two-step (all three at ``lambda = 1``) run
+through the verifier; the rows record relays, ``lambda`` and the traffic satisfaction (net
+max-min fair throughput over net demand, the paper's metric).
+"""
+
+from __future__ import annotations
+
+from functools import partial
+from pathlib import Path
+
+from skyhaul_opt.benchmarking.runner import TaskResult
+from skyhaul_opt.benchmarking.tasks import run_method
+from skyhaul_opt.instance import read_instance
+
+METHODS = ("steiner-mst", "maxcap", "air-part", "two-step")
+FIELDS = ("instance", "apps", "method", "status", "relays", "lambda", "satisfaction")
+TIME_FIELDS = ("method", "seconds")
+
+
+def sim_task(path: Path) -> TaskResult:
+    """The four methods of the paper's simulation on one instance."""
+    instance = read_instance(path)
+    rows, times = [], []
+    for method in METHODS:
+        run = run_method(instance, method, None if method == "steiner-mst" else 1.0)
+        rows.append(
+            {
+                "instance": instance.name,
+                "apps": len(instance.applications),
+                "method": method,
+                "status": run.status,
+                "relays": run.relays,
+                "lambda": run.lam,
+                "satisfaction": run.satisfaction,
+            }
+        )
+        times.append({"method": method, "seconds": run.seconds})
+    return TaskResult(rows, times)
+
+
+def sim_work():
+    """The picklable task function of a sim run."""
+    return partial(sim_task)

@@ -1,0 +1,87 @@
+"""``skyhaul bench gap|sim``: run a benchmark over a suite, resumably, and write its report."""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+from pathlib import Path
+
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.suites import read_suite
+
+
+def register(commands: argparse._SubParsersAction) -> None:
+    """Add the ``bench`` subcommand."""
+    parser = commands.add_parser(
+        "bench",
+        help="run the gap or sim benchmark over a suite",
+        description="Run every method on every instance of a suite folder (see skyhaul"
+        " generate), append the results to CSV as each instance finishes (a rerun resumes),"
+        " then write the Markdown report and plots. gap: heuristics vs the exact MILP and the"
+        " bounds; sim: the paper's simulation figure.",
+    )
+    parser.add_argument("kind", choices=("gap", "sim"), help="which benchmark")
+    parser.add_argument("suite", help="suite folder (or a name under instances/)")
+    parser.add_argument(
+        "--out", help="results folder (default benchmarks/results/<suite>/)", default=None
+    )
+    parser.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
+    parser.add_argument(
+        "--time-limit",
+        type=float,
+        default=60.0,
+        help="gap: seconds per MILP solve (default 60)",
+    )
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.set_defaults(run=run)
+
+
+def _suite_folder(text: str) -> Path:
+    folder = Path(text)
+    if not folder.is_dir() and not Path(text).is_absolute() and (Path("instances") / text).is_dir():
+        folder = Path("instances") / text
+    if not folder.is_dir():
+        raise InputError("<argument>", "SUITE", f"no suite folder {text!r}")
+    return folder
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the tasks, then write the report."""
+    from skyhaul_opt.benchmarking import gap, gap_report, sim, sim_report
+    from skyhaul_opt.benchmarking.provenance import provenance
+    from skyhaul_opt.benchmarking.results_file import ResultsFile
+    from skyhaul_opt.benchmarking.runner import run_tasks
+
+    if args.jobs < 1:
+        raise InputError("<argument>", "--jobs", f"must be >= 1, got {args.jobs}")
+    if not args.time_limit > 0:
+        raise InputError("<argument>", "--time-limit", f"must be > 0, got {args.time_limit}")
+    folder = _suite_folder(args.suite)
+    manifest, paths = read_suite(folder)
+    suite = manifest["suite"]
+    out = Path(args.out) if args.out else Path("benchmarks") / "results" / suite
+    out.mkdir(parents=True, exist_ok=True)
+    if args.kind == "gap":
+        parameters = gap.GapParameters(time_limit=args.time_limit)
+        work, fields = gap.gap_work(parameters), gap.FIELDS
+        recorded = f"MILP time limit {parameters.time_limit:g} s, HiGHS threads 1"
+    else:
+        work, fields = sim.sim_work(), sim.FIELDS
+        recorded = "methods " + ", ".join(sim.METHODS)
+    results = ResultsFile(out / f"{args.kind}.csv", fields)
+    times = ResultsFile(out / f"{args.kind}_times.csv", ("method", "seconds"))
+    rows, timings = run_tasks(paths, work, results, times, args.jobs, not args.no_progress)
+    context = {
+        "suite": suite,
+        "command": "skyhaul " + shlex.join(sys.argv[1:]) if sys.argv[1:] else "skyhaul bench",
+        "provenance": provenance(),
+        "jobs": args.jobs,
+        "suite_command": manifest.get("command", "?"),
+        "parameters": recorded,
+        "expected": len(paths),
+    }
+    writer = gap_report.write_gap_outputs if args.kind == "gap" else sim_report.write_sim_outputs
+    writer(out, rows, timings, context)
+    print(f"{len(paths)} instances; results in {results.path}, report in {out}")
+    return 0

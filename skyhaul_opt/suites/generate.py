@@ -1,0 +1,103 @@
+"""The suite registry, and writing a suite to a folder (``skyhaul generate``).
+
+A suite folder holds one instance file per instance and ``suite.json``: the suite's name, the
+seed, the command that made it and the instance files in order. Files are written atomically
+and ``suite.json`` last, so a folder with a manifest is complete.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
+from skyhaul_opt.instance import instance_from_document
+
+SUITE_FORMAT = "skyhaul-suite"
+
+
+def _small(seed: int) -> list[dict[str, Any]]:
+    from skyhaul_opt.suites.small import small_documents
+
+    return small_documents(seed)
+
+
+def _paradise(seed: int) -> list[dict[str, Any]]:
+    from skyhaul_opt.suites.paradise import paradise_documents
+
+    return paradise_documents(seed)
+
+
+SUITES: dict[str, Callable[[int], list[dict[str, Any]]]] = {
+    "small": _small,
+    "paradise": _paradise,
+}
+
+
+def generate_suite(name: str, seed: int = 1) -> list[dict[str, Any]]:
+    """The instance documents of a suite, each validated as an instance.
+
+    Raises
+    ------
+    InputError
+        For an unknown suite name.
+    """
+    if name not in SUITES:
+        known = ", ".join(SUITES)
+        raise InputError("<argument>", "SUITE", f"unknown suite {name!r} (known: {known})")
+    documents = SUITES[name](seed)
+    for document in documents:
+        instance_from_document(document, source=document["name"])
+    return documents
+
+
+def write_suite(
+    name: str, documents: list[dict[str, Any]], out: str | os.PathLike[str], seed: int
+) -> Path:
+    """Write every instance file, then ``suite.json``; return the manifest's path."""
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    files = []
+    for document in documents:
+        path = folder / f"{document['name']}.json"
+        atomic_write_text(path, dumps_json(document))
+        files.append(path.name)
+    manifest = {
+        "format": SUITE_FORMAT,
+        "version": 1,
+        "suite": name,
+        "seed": seed,
+        "command": f"skyhaul generate {name} --out {folder.as_posix()} --seed {seed}",
+        "instances": files,
+    }
+    target = folder / "suite.json"
+    atomic_write_text(target, dumps_json(manifest))
+    return target
+
+
+def read_suite(folder: str | os.PathLike[str]) -> tuple[dict[str, Any], list[Path]]:
+    """The manifest of a suite folder and its instance files, in order.
+
+    Raises
+    ------
+    InputError
+        When the folder has no valid ``suite.json`` or an instance file is missing.
+    """
+    root = Path(folder)
+    manifest_path = root / "suite.json"
+    if not manifest_path.is_file():
+        raise InputError(str(root), "suite.json", "no suite manifest (run skyhaul generate)")
+    manifest = read_json(manifest_path)
+    if not isinstance(manifest, dict) or manifest.get("format") != SUITE_FORMAT:
+        raise InputError(str(manifest_path), "format", f'must be "{SUITE_FORMAT}"')
+    instances = manifest.get("instances")
+    if not isinstance(instances, list) or not all(isinstance(f, str) for f in instances):
+        raise InputError(str(manifest_path), "instances", "must be a list of file names")
+    paths = [root / name for name in instances]
+    for path in paths:
+        if not path.is_file():
+            raise InputError(str(manifest_path), "instances", f"missing file {path.name}")
+    return manifest, paths

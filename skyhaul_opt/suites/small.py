@@ -1,0 +1,96 @@
+"""The ``small`` suite: instances the exact MILP is meant to solve to proven optimality.
+
+48 instances: 1, 2, 3 and 4 applications x relays with 2 radios (back to back, as in the
+paper's field payload) or 3 radios (as in its simulation) x 6 draws. The GS has as many radios
+as the relays. Each application sits at a uniform distance in 200-900 m and a uniform bearing
+(at least 30 m from the others), with a uniform demand in 100-1000 Mbps (whole Mbps).
+
+A draw is kept only when it is known to be feasible: no session fails the pre-solve check and
+the MaxCap baseline finds a configuration that the verifier accepts at ``lambda = 1``;
+otherwise the next draw of the same stream is taken. Every instance has its own random stream,
+``numpy.random.default_rng((seed, apps, radios, draw))``, so the suite does not change when
+another instance's filter draws more.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from skyhaul_opt.errors import SkyhaulError
+
+APP_COUNTS = (1, 2, 3, 4)
+RELAY_RADIOS = (2, 3)
+DRAWS = 6
+DISTANCE_M = (200.0, 900.0)
+DEMAND_MBPS = (100, 1000)
+MIN_GAP_M = 30.0
+MAX_ATTEMPTS = 200
+
+
+def _radios(count: int) -> dict[str, Any]:
+    return {"radios": count}
+
+
+def _applications(rng: np.random.Generator, count: int) -> list[dict[str, Any]]:
+    apps: list[dict[str, Any]] = []
+    while len(apps) < count:
+        r = float(rng.uniform(*DISTANCE_M))
+        theta = float(rng.uniform(0.0, 360.0))
+        x, y = r * math.cos(math.radians(theta)), r * math.sin(math.radians(theta))
+        if any(math.hypot(x - a["x"], y - a["y"]) < MIN_GAP_M for a in apps):
+            continue
+        apps.append(
+            {
+                "id": f"A{len(apps) + 1}",
+                "x": round(x, 3),
+                "y": round(y, 3),
+                "demand_mbps": int(rng.integers(DEMAND_MBPS[0], DEMAND_MBPS[1] + 1)),
+            }
+        )
+    return apps
+
+
+def known_feasible(document: dict[str, Any]) -> bool:
+    """Whether MaxCap finds a configuration the verifier accepts at ``lambda = 1``."""
+    from skyhaul_opt.instance import instance_from_document
+    from skyhaul_opt.solve import solve
+
+    try:
+        solve(instance_from_document(document), "maxcap", 1.0)
+    except SkyhaulError:
+        return False
+    return True
+
+
+def small_document(seed: int, apps: int, radios: int, draw: int) -> dict[str, Any]:
+    """One instance of the suite (deterministic in its arguments)."""
+    rng = np.random.default_rng((seed, apps, radios, draw))
+    name = f"small-a{apps}-r{radios}-{draw:02d}"
+    for attempt in range(MAX_ATTEMPTS):
+        document = {
+            "name": name,
+            "description": (
+                f"skyhaul generate small --seed {seed}: {apps} application(s) at 200-900 m,"
+                f" {radios}-radio relays and GS, demands 100-1000 Mbps (attempt {attempt + 1})"
+            ),
+            "radio_profile": "wap60g-paper",
+            "ground_station": _radios(radios),
+            "relays": _radios(radios),
+            "applications": _applications(rng, apps),
+        }
+        if known_feasible(document):
+            return document
+    raise RuntimeError(f"{name}: no feasible draw in {MAX_ATTEMPTS} attempts")
+
+
+def small_documents(seed: int = 1) -> list[dict[str, Any]]:
+    """All instances of the ``small`` suite, in a fixed order."""
+    return [
+        small_document(seed, apps, radios, draw)
+        for apps in APP_COUNTS
+        for radios in RELAY_RADIOS
+        for draw in range(DRAWS)
+    ]
