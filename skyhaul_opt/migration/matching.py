@@ -34,6 +34,8 @@ from scipy.optimize import linear_sum_assignment
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import maximum_flow
 
+METHODS = ("threshold", "paper")
+
 
 @dataclass(frozen=True)
 class Matching:
@@ -169,5 +171,7 @@ def m2bm(cost: np.ndarray, method: str = "threshold") -> Matching:
     method
         ``"threshold"`` (fast, default) or ``"paper"`` (the reference) for the first pass.
     """
+    if method not in METHODS:
+        raise ValueError(f"unknown M2BM method {method!r} (known: {', '.join(METHODS)})")
     first = bottleneck_paper(cost) if method == "paper" else bottleneck_threshold(cost)
     return min_total_at_bottleneck(cost, first.bottleneck)

@@ -2,11 +2,13 @@
 
 Relays are interchangeable: the old relays are matched to the new relay positions by M2BM
 (:mod:`.matching`). With unequal fleets, extra relays launch from, or return to, the depot
-(default: the GS take-off point), each at its own slot on the ground: slots sit on a line
-heading east from the depot, the first two safety distances away and the next ones 1.5 safety
-distances apart, so that vehicles climbing or landing there keep clear of each other and of the
-GS UAV hovering above the depot. Application UAVs keep their identity (their moves are given
-by the two configurations); the GS UAV stays.
+(default: the GS take-off point), each at its own slot on the ground. Slots are taken on rings
+around the depot (the first two safety distances out, the next ones 1.5 safety distances
+further, points 1.5 safety distances apart on each ring, starting east and turning
+counter-clockwise), skipping every point within 1.5 safety distances of a position of either
+configuration (the GS included) or of a slot already taken: a vehicle climbing or landing at a
+slot passes through the operating altitude, so no UAV may hover above or beside it. Application
+UAVs keep their identity (their moves are given by the two configurations); the GS UAV stays.
 """
 
 from __future__ import annotations
@@ -67,10 +69,48 @@ class Move:
         return self.length > 1e-9 or self.start_on_ground or self.end_on_ground
 
 
-def depot_slots(instance: Instance, depot: tuple[float, float], count: int) -> list[tuple]:
-    """``count`` ground slots near the depot, clear of each other and of the GS above it."""
+SLOT_CLEARANCE = 1.5  # safety distances between a slot and any UAV position or other slot
+MAX_RINGS = 10_000
+
+
+def depot_slots(
+    instance: Instance,
+    depot: tuple[float, float],
+    count: int,
+    occupied: np.ndarray | list | tuple = (),
+) -> list[tuple[float, float]]:
+    """``count`` ground slots around the depot, clear of each other and of ``occupied``.
+
+    Parameters
+    ----------
+    instance
+        Gives the safety distance.
+    depot
+        The ground point the slots gather around.
+    count
+        How many slots.
+    occupied
+        ``(x, y)`` positions where UAVs hover (both configurations, the GS included).
+    """
     safety = instance.flight.safety_distance
-    return [(depot[0] + (2.0 + 1.5 * k) * safety, depot[1]) for k in range(count)]
+    gap = SLOT_CLEARANCE * safety
+    taken = np.array(occupied, dtype=float).reshape(-1, 2)
+    slots: list[tuple[float, float]] = []
+    for ring in range(MAX_RINGS):
+        if len(slots) == count:
+            break
+        radius = (2.0 + SLOT_CLEARANCE * ring) * safety
+        points = max(1, int(2 * math.pi * radius / gap))
+        for k in range(points):
+            if len(slots) == count:
+                break
+            angle = 2 * math.pi * k / points
+            point = (depot[0] + radius * math.cos(angle), depot[1] + radius * math.sin(angle))
+            others = np.vstack([taken, np.array(slots).reshape(-1, 2)])
+            if len(others) and np.min(np.hypot(*(others - point).T)) < gap - 1e-9:
+                continue
+            slots.append(point)
+    return slots
 
 
 @dataclass
@@ -127,7 +167,11 @@ def plan_moves(
     returns = max(0, len(old_relays) - len(new_relays))
     launch_apps = old is None
     slot_count = launches + returns + (len(new.applications) if launch_apps else 0)
-    slots = depot_slots(instance, depot, slot_count)
+    occupied = [(0.0, 0.0)]  # the GS
+    for configuration in (old, new):
+        if configuration is not None:
+            occupied += [(n.x, n.y) for n in (*configuration.relays, *configuration.applications)]
+    slots = depot_slots(instance, depot, slot_count, occupied)
     launch_slots, return_slots = slots[:launches], slots[launches : launches + returns]
     app_slots = slots[launches + returns :]
 

@@ -11,11 +11,14 @@ from typing import Any, Literal
 import numpy as np
 import pydantic
 
+from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
 from skyhaul_opt.migration.plan import MigrationPlan
 from skyhaul_opt.validation import ID_PATTERN, validate
 
 _STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
+_TIME_TOLERANCE = 1e-6  # s
+_POSITION_TOLERANCE = 1e-6  # m
 
 
 class EndSpec(pydantic.BaseModel):
@@ -51,8 +54,14 @@ class VehicleSpec(pydantic.BaseModel):
             if len(row) != 4:
                 raise ValueError("every trajectory row must be [t, x, y, z]")
         times = [r[0] for r in rows]
-        if any(b < a for a, b in itertools.pairwise(times)):
-            raise ValueError("trajectory times must not decrease")
+        for k, (a, b) in enumerate(itertools.pairwise(times), start=1):
+            if b < a:
+                raise ValueError(f"trajectory times must not decrease (row {k}: {b} after {a})")
+        for k, row in enumerate(rows):
+            if row[0] < 0:
+                raise ValueError(f"row {k}: time {row[0]} s is before the start (t = 0)")
+            if row[3] < 0:
+                raise ValueError(f"row {k}: altitude {row[3]} m is below the ground")
         return rows
 
 
@@ -63,6 +72,12 @@ class PhaseSpec(pydantic.BaseModel):
     name: str
     start_s: float = pydantic.Field(ge=0)
     end_s: float = pydantic.Field(ge=0)
+
+    @pydantic.model_validator(mode="after")
+    def _ordered(self) -> PhaseSpec:
+        if self.end_s < self.start_s:
+            raise ValueError(f"ends at {self.end_s} s, before it starts ({self.start_s} s)")
+        return self
 
 
 class PlanFile(pydantic.BaseModel):
@@ -78,7 +93,7 @@ class PlanFile(pydantic.BaseModel):
     parameters: dict[str, Any] = pydantic.Field(default_factory=dict)
     matching: dict[str, Any]
     colouring: dict[str, Any]
-    phases: list[PhaseSpec] = pydantic.Field(min_length=1)
+    phases: list[PhaseSpec] = pydantic.Field(min_length=4, max_length=4)
     makespan_s: float = pydantic.Field(ge=0)
     safety: dict[str, Any]
     vehicles: list[VehicleSpec] = pydantic.Field(min_length=1)
@@ -149,8 +164,74 @@ def write_plan(plan: MigrationPlan, path: str | os.PathLike[str]) -> None:
 
 
 def read_plan(path: str | os.PathLike[str]) -> PlanFile:
-    """Read and validate a plan file (one-line errors naming the field)."""
-    return validate(PlanFile, read_json(path), Path(path).name)
+    """Read and validate a plan file (one-line errors naming the field).
+
+    Beyond each field's own checks, the parts that must agree are cross-checked: vehicle ids
+    are unique, the phases follow each other and end at the makespan, and every vehicle's
+    trajectory starts at its start, ends at its end, and flies only at the ground, the
+    operating altitude or its layer (the missions are built from start, end and layer, the
+    safety re-check from the trajectories, so the two must be the same plan).
+
+    Raises
+    ------
+    InputError
+        Naming the file and the field.
+    """
+    source = Path(path).name
+    plan = validate(PlanFile, read_json(path), source)
+    _check_consistency(plan, source)
+    return plan
+
+
+def _check_consistency(plan: PlanFile, source: str) -> None:
+    seen: set[str] = set()
+    for k, vehicle in enumerate(plan.vehicles):
+        if vehicle.id in seen:
+            raise InputError(source, f"vehicles[{k}].id", f"duplicate vehicle id {vehicle.id!r}")
+        seen.add(vehicle.id)
+    for k in range(1, len(plan.phases)):
+        if abs(plan.phases[k].start_s - plan.phases[k - 1].end_s) > _TIME_TOLERANCE:
+            raise InputError(
+                source, f"phases[{k}].start_s", "must equal the previous phase's end_s"
+            )
+    if abs(plan.makespan_s - plan.phases[-1].end_s) > _TIME_TOLERANCE:
+        raise InputError(source, "makespan_s", "must equal the last phase's end_s")
+    operating = plan.operating_altitude_m
+    for k, vehicle in enumerate(plan.vehicles):
+        where = f"vehicles[{k}]"
+        rows = np.array(vehicle.trajectory, dtype=float)
+        for label, row, end in (("start", rows[0], vehicle.start), ("end", rows[-1], vehicle.end)):
+            altitude = 0.0 if end.on_ground else operating
+            if math.dist(row[1:3], (end.x, end.y)) > _POSITION_TOLERANCE or (
+                abs(row[3] - altitude) > _POSITION_TOLERANCE
+            ):
+                raise InputError(
+                    source,
+                    where,
+                    f"the trajectory's {label} ({row[1]:g}, {row[2]:g}, {row[3]:g}) is not the"
+                    f" vehicle's {label} ({end.x:g}, {end.y:g}, {altitude:g})",
+                )
+        if (vehicle.layer == 0) != (abs(vehicle.layer_altitude_m - operating) <= 1e-9):
+            raise InputError(
+                source, f"{where}.layer", "layer 0 is the operating altitude, and only it"
+            )
+        allowed = np.array([0.0, operating, vehicle.layer_altitude_m])
+        off = np.min(np.abs(rows[:, 3:4] - allowed[None, :]), axis=1) > _POSITION_TOLERANCE
+        if off.any():
+            row = int(np.argmax(off))
+            raise InputError(
+                source,
+                f"{where}.trajectory",
+                f"row {row} flies at {rows[row, 3]:g} m, neither the ground, the operating"
+                f" altitude nor the vehicle's layer ({vehicle.layer_altitude_m:g} m)",
+            )
+        distance = math.dist((vehicle.start.x, vehicle.start.y), (vehicle.end.x, vehicle.end.y))
+        if abs(vehicle.distance_m - distance) > _POSITION_TOLERANCE:
+            raise InputError(
+                source, f"{where}.distance_m", f"must be the start-end distance ({distance:g} m)"
+            )
+        if rows[-1, 0] > plan.makespan_s + _TIME_TOLERANCE:
+            raise InputError(source, f"{where}.trajectory", "ends after the makespan")
 
 
 def trajectories(plan: PlanFile) -> dict[str, np.ndarray]:

@@ -107,11 +107,18 @@ def test_fence_defaults_are_warned_about(exp3, exp3_configurations):
 
 
 def test_a_tampered_unsafe_plan_is_refused_and_nothing_is_written(exp3, tmp_path, capsys):
-    """Putting an app on the relay's path fails the re-check; the CLI writes no file."""
+    """An app flying the relay's whole leg (a consistent but unsafe plan) fails the re-check.
+
+    The file passes read_plan (start, end, layer and trajectory agree), so it is the safety
+    re-check that refuses it: exit 4 and no file written.
+    """
     instance, plan, _ = exp3
     broken = plan.model_copy(deep=True)
     relay = next(v for v in broken.vehicles if v.role == "relay")
     app = next(v for v in broken.vehicles if v.role == "application")
+    app.start, app.end = relay.start.model_copy(), relay.end.model_copy()
+    app.layer, app.layer_altitude_m = relay.layer, relay.layer_altitude_m
+    app.distance_m = relay.distance_m
     app.trajectory = [list(row) for row in relay.trajectory]
     with pytest.raises(UnsafeExportError, match="nothing written"):
         export_missions(instance, broken)
