@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import shlex
-import sys
 from pathlib import Path
 
 from skyhaul_opt.errors import InputError
@@ -46,6 +45,16 @@ def _suite_folder(text: str) -> Path:
     return folder
 
 
+def _command(args: argparse.Namespace) -> str:
+    """The command that reproduces this run (recorded in the report)."""
+    words = ["skyhaul", "bench", args.kind, args.suite, "--jobs", str(args.jobs)]
+    if args.kind == "gap":
+        words += ["--time-limit", f"{args.time_limit:g}"]
+    if args.out:
+        words += ["--out", args.out]
+    return shlex.join(words)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the tasks, then write the report."""
     from skyhaul_opt.benchmarking import gap, gap_report, sim, sim_report
@@ -74,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
     rows, timings = run_tasks(paths, work, results, times, args.jobs, not args.no_progress)
     context = {
         "suite": suite,
-        "command": "skyhaul " + shlex.join(sys.argv[1:]) if sys.argv[1:] else "skyhaul bench",
+        "command": _command(args),
         "provenance": provenance(),
         "jobs": args.jobs,
         "suite_command": manifest.get("command", "?"),
