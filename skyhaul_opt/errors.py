@@ -36,6 +36,10 @@ class InputError(SkyhaulError):
         where = f"{source}: {path}" if path else source
         super().__init__(f"{where}: {problem}")
 
+    def __reduce__(self):
+        # picklable with its three arguments, so that errors cross a process pool intact
+        return (type(self), (self.source, self.path, self.problem))
+
 
 class InfeasibleInstanceError(SkyhaulError):
     """An instance has a session that no configuration can serve."""

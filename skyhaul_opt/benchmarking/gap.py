@@ -82,9 +82,10 @@ def gap_task(path: Path, parameters: GapParameters) -> TaskResult:
     stats = milp.statistics or {}
     floor = stats.get("relay_floor")
     bound = stats.get("bound")
-    bounds = [v for v in (bound, floor) if v is not None and math.isfinite(v)]
+    # relays are integers, so a fractional dual bound rounds up
+    bounds = [math.ceil(v - 1e-6) for v in (bound, floor) if v is not None and math.isfinite(v)]
     proven = stats.get("status") == "optimal" or (
-        milp.relays is not None and floor is not None and milp.relays <= floor
+        milp.relays is not None and bool(bounds) and milp.relays <= max(bounds)
     )
     steiner_mst = next(r for r in runs if r.method == "steiner-mst")
     common = {

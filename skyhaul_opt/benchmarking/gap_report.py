@@ -50,7 +50,8 @@ def gap_markdown(rows: Sequence[dict], times: Sequence[dict], context: dict) -> 
         "Gaps are exact where the MILP proved optimality; elsewhere they are gaps to its best"
         " configuration (an upper bound on the optimum), so a heuristic's true gap may be larger.",
         "",
-        "| method | solved | mean gap | median gap | max gap | mean gap % | optimal (of proven) |"
+        "| method | solved | mean gap | median gap | max gap | mean gap % (MILP >= 1 relay) |"
+        " optimal (of proven) |"
         " median relays | median s |",
         "|---|---|---|---|---|---|---|---|---|",
     ]

@@ -8,9 +8,16 @@ import platform
 import subprocess
 from pathlib import Path
 
+PACKAGE = Path(__file__).resolve().parents[1]
+
 
 def commit(where: Path | None = None) -> str:
-    """Short hash of the checked-out commit (``-dirty`` with local changes), or ``unknown``."""
+    """Short hash of the package's checkout (``-dirty`` with local changes), or ``unknown``.
+
+    ``where`` defaults to the package's own folder, so the commit is the code's whatever the
+    current directory (an installed, non-editable package has none: ``unknown``).
+    """
+    where = PACKAGE if where is None else where
     try:
         head = subprocess.run(
             ["git", "rev-parse", "--short", "HEAD"],

@@ -15,6 +15,8 @@ import os
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 
+import numpy as np
+
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import atomic_write_text
 
@@ -33,10 +35,12 @@ def _render(header: Sequence[str], rows: Iterable[dict]) -> str:
 def _cell(value):
     if value is None:
         return ""
-    if isinstance(value, bool):
+    if isinstance(value, bool | np.bool_):
         return "true" if value else "false"
-    if isinstance(value, float):
-        return repr(value)
+    if isinstance(value, float | np.floating):
+        return repr(float(value))
+    if isinstance(value, np.integer):
+        return int(value)
     return value
 
 
@@ -82,7 +86,7 @@ class ResultsFile:
 
     def append(self, key: str, rows: list[dict]) -> None:
         """Append one task's rows in one write, flushed to disk."""
-        if not self.path.exists():
+        if not self.path.exists() or self.path.stat().st_size == 0:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             atomic_write_text(self.path, ",".join(self.header) + "\n")
         tagged = [{**row, KEY: key, COUNT: len(rows)} for row in rows]

@@ -69,10 +69,26 @@ def run_tasks(
             for path in todo:
                 record(path, work(path))
         else:
-            with ProcessPoolExecutor(max_workers=jobs) as pool:
-                futures = {pool.submit(work, path): path for path in todo}
-                for future in as_completed(futures):
-                    record(futures[future], future.result())
+            _run_pool(todo, work, record, jobs)
     finally:
         bar.close()
     return results.finalize(order), times.finalize(order)
+
+
+def _run_pool(todo, work, record, jobs: int) -> None:
+    """Record every task that finishes; after a failure, start no new task, then re-raise."""
+    failure: BaseException | None = None
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        futures = {pool.submit(work, path): path for path in todo}
+        for future in as_completed(futures):
+            if future.cancelled():
+                continue
+            error = future.exception()
+            if error is None:
+                record(futures[future], future.result())
+            elif failure is None:
+                failure = error
+                for other in futures:
+                    other.cancel()  # tasks not started yet; running ones still finish
+    if failure is not None:
+        raise failure

@@ -107,10 +107,10 @@ def sim_markdown(rows: Sequence[dict], times: Sequence[dict], context: dict) -> 
                 f" {fmt(of_means, 1)} %; {fmt(median(reductions), 1)} % |"
             )
     for size in sizes:
-        ok = _rows(rows, "two-step", size)
+        ok, every = _rows(rows, "two-step", size), _rows(rows, "two-step", size, ok=False)
         full = sum(1 for r in ok if float(r["lambda"]) >= 1 - 1e-6)
         lines.append(
-            f"| SkyHaul at 100 % satisfaction | {size} | all | {full}/{len(ok)} instances |"
+            f"| SkyHaul at 100 % satisfaction | {size} | all | {full}/{len(every)} instances |"
         )
     lines += ["", "![CDFs](sim.png)", ""]
     return "\n".join(lines)

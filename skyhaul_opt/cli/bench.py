@@ -45,6 +45,23 @@ def _suite_folder(text: str) -> Path:
     return folder
 
 
+def _check_same_run(path: Path, run: dict) -> None:
+    """A resumed run must have the suite and parameters of the results it adds to."""
+    from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
+
+    if path.exists():
+        before = read_json(path)
+        if before != run:
+            raise InputError(
+                str(path),
+                "parameters",
+                f"the results there were made with {before}, not {run}: use another --out"
+                " or remove them",
+            )
+        return
+    atomic_write_text(path, dumps_json(run))
+
+
 def _command(args: argparse.Namespace) -> str:
     """The command that reproduces this run (recorded in the report)."""
     words = ["skyhaul", "bench", args.kind, args.suite, "--jobs", str(args.jobs)]
@@ -70,6 +87,8 @@ def run(args: argparse.Namespace) -> int:
     manifest, paths = read_suite(folder)
     suite = manifest["suite"]
     out = Path(args.out) if args.out else Path("benchmarks") / "results" / suite
+    if out.exists() and not out.is_dir():
+        raise InputError("<argument>", "--out", f"{out} exists and is not a folder")
     out.mkdir(parents=True, exist_ok=True)
     if args.kind == "gap":
         parameters = gap.GapParameters(time_limit=args.time_limit)
@@ -78,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         work, fields = sim.sim_work(), sim.FIELDS
         recorded = "methods " + ", ".join(sim.METHODS)
+    _check_same_run(out / f"{args.kind}_run.json", {"suite": suite, "parameters": recorded})
     results = ResultsFile(out / f"{args.kind}.csv", fields)
     times = ResultsFile(out / f"{args.kind}_times.csv", ("method", "seconds"))
     rows, timings = run_tasks(paths, work, results, times, args.jobs, not args.no_progress)

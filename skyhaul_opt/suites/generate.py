@@ -59,6 +59,8 @@ def write_suite(
 ) -> Path:
     """Write every instance file, then ``suite.json``; return the manifest's path."""
     folder = Path(out)
+    if folder.exists() and not folder.is_dir():
+        raise InputError("<argument>", "--out", f"{folder} exists and is not a folder")
     folder.mkdir(parents=True, exist_ok=True)
     files = []
     for document in documents:

@@ -11,8 +11,8 @@ the cell (rejection sampling on the raster's cells, jittered inside each cell), 
 from the GS and 30 m from each other.
 
 Every (zone, topology, size) instance is an independent draw from
-``numpy.random.default_rng((seed, zone, topology, size))``; the zones come from
-``default_rng((seed, 0))``.
+``numpy.random.default_rng((seed, zone, topology, size))`` with zone and topology counted from
+1; the zones come from ``default_rng((seed, 0))``.
 """
 
 from __future__ import annotations
@@ -68,8 +68,16 @@ def make_zones(seed: int = 1) -> Zones:
     cells = _raster()
     for _ in range(LLOYD_ITERATIONS):
         label = _nearest(cells, generators)
-        generators = np.array([cells[label == z].mean(axis=0) for z in range(ZONES)])
+        # a generator that owns no raster cell (possible only for pathological seeds) stays
+        generators = np.array(
+            [
+                cells[label == z].mean(axis=0) if (label == z).any() else generators[z]
+                for z in range(ZONES)
+            ]
+        )
     label = _nearest(cells, generators)
+    if len(np.unique(label)) < ZONES:
+        raise ValueError(f"seed {seed}: a zone owns no raster cell; use another seed")
     centroids = np.array([cells[label == z].mean(axis=0) for z in range(ZONES)])
     return Zones(generators, centroids, cells, label)
 

@@ -5,9 +5,13 @@ paper's field payload) or 3 radios (as in its simulation) x 6 draws. The GS has 
 as the relays. Each application sits at a uniform distance in 200-900 m and a uniform bearing
 (at least 30 m from the others), with a uniform demand in 100-1000 Mbps (whole Mbps).
 
-A draw is kept only when it is known to be feasible: no session fails the pre-solve check and
-the MaxCap baseline finds a configuration that the verifier accepts at ``lambda = 1``;
-otherwise the next draw of the same stream is taken. Every instance has its own random stream,
+A draw is kept only when it is known to be feasible and small enough for the exact MILP: the
+MaxCap baseline finds a configuration that the verifier accepts at ``lambda = 1`` with at most
+``MAX_RELAYS`` (6) relays; otherwise the next draw of the same stream is taken. (Without the
+cap, draws with long chains of 2-radio relays need up to 120 relays, and the MILP on the
+default grid proves optimality on fewer than half of them within a minute.) The cap favours
+shorter distances and lighter demands, more so for more applications; each instance's
+description records how many draws it took. Every instance has its own random stream,
 ``numpy.random.default_rng((seed, apps, radios, draw))``, so the suite does not change when
 another instance's filter draws more.
 """
@@ -27,7 +31,8 @@ DRAWS = 6
 DISTANCE_M = (200.0, 900.0)
 DEMAND_MBPS = (100, 1000)
 MIN_GAP_M = 30.0
-MAX_ATTEMPTS = 200
+MAX_RELAYS = 6
+MAX_ATTEMPTS = 2000
 
 
 def _radios(count: int) -> dict[str, Any]:
@@ -53,16 +58,24 @@ def _applications(rng: np.random.Generator, count: int) -> list[dict[str, Any]]:
     return apps
 
 
-def known_feasible(document: dict[str, Any]) -> bool:
-    """Whether MaxCap finds a configuration the verifier accepts at ``lambda = 1``."""
+def known_feasible(document: dict[str, Any], max_relays: int = MAX_RELAYS) -> bool:
+    """Whether MaxCap finds a configuration the verifier accepts at ``lambda = 1``, small enough.
+
+    Parameters
+    ----------
+    document
+        The instance document.
+    max_relays
+        The most relays the MaxCap configuration may use.
+    """
     from skyhaul_opt.instance import instance_from_document
     from skyhaul_opt.solve import solve
 
     try:
-        solve(instance_from_document(document), "maxcap", 1.0)
+        solution, _ = solve(instance_from_document(document), "maxcap", 1.0)
     except SkyhaulError:
         return False
-    return True
+    return solution.configuration.relay_count <= max_relays
 
 
 def small_document(seed: int, apps: int, radios: int, draw: int) -> dict[str, Any]:
@@ -74,7 +87,8 @@ def small_document(seed: int, apps: int, radios: int, draw: int) -> dict[str, An
             "name": name,
             "description": (
                 f"skyhaul generate small --seed {seed}: {apps} application(s) at 200-900 m,"
-                f" {radios}-radio relays and GS, demands 100-1000 Mbps (attempt {attempt + 1})"
+                f" {radios}-radio relays and GS, demands 100-1000 Mbps, kept as MaxCap needs at"
+                f" most {MAX_RELAYS} relays (draw {attempt + 1})"
             ),
             "radio_profile": "wap60g-paper",
             "ground_station": _radios(radios),

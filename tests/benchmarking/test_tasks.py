@@ -1,0 +1,84 @@
+"""One method through the verifier (run_method), the gap arithmetic, and the provenance line."""
+
+from __future__ import annotations
+
+import copy
+import math
+import re
+from pathlib import Path
+
+import pytest
+
+from skyhaul_opt.benchmarking import tasks
+from skyhaul_opt.benchmarking.gap import _gap
+from skyhaul_opt.benchmarking.provenance import commit, provenance
+from skyhaul_opt.benchmarking.tasks import MethodRun, run_method
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.instance import instance_from_document
+
+ROOT = Path(tasks.__file__).resolve().parents[2]
+
+
+def test_a_successful_run_records_the_verifiers_figures(paper_instances):
+    """run_method: status ok, the configuration, its relays, lambda and satisfaction."""
+    run = run_method(paper_instances["exp1-near"], "min-drone")
+    assert run.status == "ok" and run.configuration is not None
+    assert run.relays == run.configuration.relay_count == 0
+    assert run.lam == pytest.approx(0.8982, abs=1e-4)
+    assert 0 < run.satisfaction <= 1 and run.seconds >= 0
+    assert isinstance(run.statistics, dict)
+
+
+def test_an_infeasible_instance_is_recorded_as_infeasible(base_document):
+    """A session no configuration can serve: status infeasible, no figures, no exception."""
+    document = copy.deepcopy(base_document)
+    document["applications"][1]["demand_mbps"] = 1200
+    run = run_method(instance_from_document(document), "two-step", 1.0)
+    assert run == MethodRun("two-step", "infeasible", run.seconds)
+
+
+def test_other_toolkit_errors_are_recorded_with_their_type(paper_instances, monkeypatch):
+    """A SkyhaulError that is not 'infeasible' (exit code 3) is 'error (<type>)'."""
+
+    def broken(*args, **kwargs):
+        raise InputError("<argument>", "--option", "bad")
+
+    monkeypatch.setattr(tasks, "solve", broken)
+    run = run_method(paper_instances["exp1-near"], "two-step", 1.0)
+    assert run.status == "error (InputError)" and run.relays is None
+
+
+def test_the_gap_arithmetic():
+    """Gap = relays - MILP relays; % of the MILP's; infinite when the MILP needs none."""
+    milp = MethodRun("milp", "ok", 0.0, relays=4)
+    assert _gap(MethodRun("a", "ok", 0.0, relays=5), milp) == (1, 25.0, False)
+    assert _gap(MethodRun("a", "ok", 0.0, relays=4), milp) == (0, 0.0, True)
+    zero = MethodRun("milp", "ok", 0.0, relays=0)
+    assert _gap(MethodRun("a", "ok", 0.0, relays=0), zero) == (0, 0.0, True)
+    assert _gap(MethodRun("a", "ok", 0.0, relays=2), zero) == (2, math.inf, False)
+    assert _gap(MethodRun("a", "infeasible", 0.0), milp) == (None, None, None)
+    assert _gap(MethodRun("a", "ok", 0.0, relays=3), MethodRun("milp", "x", 0.0)) == (
+        None,
+        None,
+        None,
+    )
+
+
+def test_provenance_names_commit_date_cores_and_python():
+    """The provenance line: commit, ISO date, cores, Python implementation and version."""
+    line = provenance()
+    assert re.fullmatch(r"commit \S+, \d{4}-\d{2}-\d{2}, \d+ cores, \w+ \d+\.\d+\.\d+\S*", line)
+
+
+def test_commit_outside_a_repository_is_unknown(tmp_path):
+    """commit() of a folder that is not a git checkout is 'unknown'."""
+    assert commit(tmp_path) == "unknown"
+
+
+def test_provenance_records_the_commit_of_the_package_wherever_it_runs(tmp_path, monkeypatch):
+    """From a folder outside the repository, the report still names the package's commit."""
+    expected = commit(ROOT)
+    if expected == "unknown":
+        pytest.skip("the package is not in a git checkout")
+    monkeypatch.chdir(tmp_path)
+    assert provenance().startswith(f"commit {expected}, ")
