@@ -1,8 +1,11 @@
 """The ``small`` suite: instances the exact MILP is meant to solve to proven optimality.
 
 48 instances: 1, 2, 3 and 4 applications x relays with 2 radios (back to back, as in the
-paper's field payload) or 3 radios (as in its simulation) x 6 draws. The GS has as many radios
-as the relays. Each application sits at a uniform distance in 200-900 m and a uniform bearing
+paper's field payload) or 3 radios (as in its simulation) x 6 draws. With 1 or 2 applications
+the GS has as many radios as the relays, so that sessions may share a GS radio; with 3 or 4 it
+has unlimited radios, as in the paper's simulation (two or three GS radios of at most 1 Gbps
+cannot carry three or four sessions of up to 1 Gbps in most draws). Each application sits at a
+uniform distance in 200-900 m and a uniform bearing
 (at least 30 m from the others), with a uniform demand in 100-1000 Mbps (whole Mbps).
 
 A draw is kept only when it is known to be feasible and small enough for the exact MILP: the
@@ -68,11 +71,16 @@ def known_feasible(document: dict[str, Any], max_relays: int = MAX_RELAYS) -> bo
     max_relays
         The most relays the MaxCap configuration may use.
     """
+    from skyhaul_opt.bounds import chain_lower_bound
     from skyhaul_opt.instance import instance_from_document
     from skyhaul_opt.solve import solve
 
+    instance = instance_from_document(document)
+    bound = chain_lower_bound(instance)
+    if bound is None or bound > max_relays:  # a cheap proof that MaxCap needs more
+        return False
     try:
-        solution, _ = solve(instance_from_document(document), "maxcap", 1.0)
+        solution, _ = solve(instance, "maxcap", 1.0)
     except SkyhaulError:
         return False
     return solution.configuration.relay_count <= max_relays
@@ -82,16 +90,18 @@ def small_document(seed: int, apps: int, radios: int, draw: int) -> dict[str, An
     """One instance of the suite (deterministic in its arguments)."""
     rng = np.random.default_rng((seed, apps, radios, draw))
     name = f"small-a{apps}-r{radios}-{draw:02d}"
+    gs = radios if apps <= 2 else "unlimited"
     for attempt in range(MAX_ATTEMPTS):
         document = {
             "name": name,
             "description": (
                 f"skyhaul generate small --seed {seed}: {apps} application(s) at 200-900 m,"
-                f" {radios}-radio relays and GS, demands 100-1000 Mbps, kept as MaxCap needs at"
+                f" {radios}-radio relays, {gs} GS radios, demands 100-1000 Mbps, kept as"
+                " MaxCap needs at"
                 f" most {MAX_RELAYS} relays (draw {attempt + 1})"
             ),
             "radio_profile": "wap60g-paper",
-            "ground_station": _radios(radios),
+            "ground_station": _radios(radios) if apps <= 2 else {"radios": "unlimited"},
             "relays": _radios(radios),
             "applications": _applications(rng, apps),
         }

@@ -85,7 +85,8 @@ def test_each_instance_has_its_own_stream(cheap_documents):
 def check_composition(document, apps: int, radios: int, draw: int) -> None:
     assert document["name"] == f"small-a{apps}-r{radios}-{draw:02d}"
     assert document["radio_profile"] == "wap60g-paper"
-    assert document["ground_station"] == {"radios": radios}
+    expected_gs = {"radios": radios} if apps <= 2 else {"radios": "unlimited"}
+    assert document["ground_station"] == expected_gs
     assert document["relays"] == {"radios": radios}
     applications = document["applications"]
     assert [a["id"] for a in applications] == [f"A{k + 1}" for k in range(apps)]
@@ -105,7 +106,7 @@ def test_one_and_two_application_instances_have_the_documented_make_up(cheap_doc
 
 @pytest.mark.parametrize("key", LARGER, ids=lambda k: f"a{k[0]}-r{k[1]}-{k[2]}")
 def test_larger_instances_have_the_documented_make_up_and_are_feasible(key):
-    """A few 3- and 4-app instances: same make-up, and MaxCap verifies at lambda = 1."""
+    """A few 3- and 4-app instances (unlimited GS): MaxCap verifies with at most 6 relays."""
     document = small_document(1, *key)
     check_composition(document, *key)
     assert_maxcap_verifies(document)
@@ -117,6 +118,7 @@ def assert_maxcap_verifies(document) -> None:
     assert report.feasible and report.lam >= 1.0 - 1e-9
     independent = verify(instance, solution.configuration, target=1.0)
     assert independent.feasible and independent.lam >= 1.0 - 1e-9
+    assert solution.configuration.relay_count <= small.MAX_RELAYS
 
 
 def test_every_cheap_instance_is_valid_and_known_feasible(cheap_documents):
