@@ -32,7 +32,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-from _common import provenance, write_csv
+from _common import median_seconds, provenance, write_csv
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import maximum_bipartite_matching
 
@@ -91,16 +91,6 @@ def time_paper(cost: np.ndarray, limit: float) -> tuple[float | None, float | No
         child.join()
         return None, None
     return queue.get()
-
-
-def median_seconds(function, repeats: int) -> tuple[float, object]:
-    """Median wall time of ``function()`` over ``repeats`` runs, and its last result."""
-    times, result = [], None
-    for _ in range(repeats):
-        begin = time.perf_counter()
-        result = function()
-        times.append(time.perf_counter() - begin)
-    return statistics.median(times), result
 
 
 def run(sizes, matrices, repeats, paper_limit, seed):

@@ -17,13 +17,11 @@ smallest instances only).
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
-from _common import provenance, write_csv
+from _common import median_seconds, provenance, write_csv
 
 from skyhaul_opt.fileio import atomic_write_text
 from skyhaul_opt.formulations.dcr_pyomo import build_pyomo_model
@@ -65,16 +63,6 @@ def make_instance(name, apps, relay_radios):
     )
 
 
-def median_time(function, repeats):
-    """Median wall time of ``function()`` and its last result."""
-    times, result = [], None
-    for _ in range(repeats):
-        begin = time.perf_counter()
-        result = function()
-        times.append(time.perf_counter() - begin)
-    return statistics.median(times), result
-
-
 def run_instance(name, apps, radios, time_limit, repeats):
     """Both build paths on one instance; a dict of measurements."""
     instance = make_instance(name, apps, radios)
@@ -84,8 +72,8 @@ def run_instance(name, apps, radios, time_limit, repeats):
     settings = SolverSettings(time_limit=time_limit, threads=2)
     row = {"instance": name, "apps": len(apps), **tables.sizes()}
 
-    matrix_build, matrix = median_time(lambda: build_matrix_model(tables, variant), repeats)
-    matrix_handoff, _ = median_time(lambda: to_highs_lp(matrix), repeats)
+    matrix_build, matrix = median_seconds(lambda: build_matrix_model(tables, variant), repeats)
+    matrix_handoff, _ = median_seconds(lambda: to_highs_lp(matrix), repeats)
     outcome = solve_matrix_model(matrix, settings)
     row.update(
         variables=matrix.shape[1],
@@ -98,7 +86,7 @@ def run_instance(name, apps, radios, time_limit, repeats):
         matrix_objective=outcome.objective,
     )
     del matrix_handoff
-    pyomo_build, built = median_time(lambda: build_pyomo_model(tables, variant), repeats)
+    pyomo_build, built = median_seconds(lambda: build_pyomo_model(tables, variant), repeats)
     outcome = solve_pyomo(built, "highs", settings)
     row.update(
         pyomo_build_s=pyomo_build,
