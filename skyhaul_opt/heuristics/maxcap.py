@@ -25,13 +25,8 @@ import numpy as np
 
 from skyhaul_opt.configuration.model import SolverOutput
 from skyhaul_opt.errors import NoSolutionError
-from skyhaul_opt.heuristics.radial import (
-    ChainPlan,
-    SectorPlanner,
-    realize,
-    sectors_at,
-    yaw_candidates,
-)
+from skyhaul_opt.heuristics.radial import realize, sectors_at, yaw_candidates
+from skyhaul_opt.heuristics.sector_planner import ChainPlan, SectorPlanner
 from skyhaul_opt.heuristics.solve_orient import solve_orient
 from skyhaul_opt.heuristics.zigzag import half_turn
 from skyhaul_opt.instance.model import Application, Instance
