@@ -112,7 +112,14 @@ def sim_markdown(rows: Sequence[dict], times: Sequence[dict], context: dict) -> 
         lines.append(
             f"| SkyHaul at 100 % satisfaction | {size} | all | {full}/{len(every)} instances |"
         )
-    lines += ["", "![CDFs](sim.png)", ""]
+    lines += [
+        "",
+        "Where and why these figures differ from the paper's: `docs/benchmarks.md`, section"
+        ' "Where we differ from the paper, and why".',
+        "",
+        "![CDFs](sim.png)",
+        "",
+    ]
     return "\n".join(lines)
 
 
