@@ -104,14 +104,20 @@ def test_document_round_trip_gives_an_equal_instance(paper_instances, tmp_path):
 
 
 def test_shipped_schema_is_the_generated_one_and_accepts_the_instances():
-    """docs/instance.schema.json is up to date, valid, and accepts every bundled instance."""
+    """docs/instance.schema.json is up to date, valid, and accepts every bundled instance.
+
+    Suite manifests (``suite.json``) and radio profiles are not instances.
+    """
     shipped = json.loads((ROOT / "docs/instance.schema.json").read_text())
     assert shipped == json.loads(json.dumps(instance_json_schema()))
     jsonschema.Draft202012Validator.check_schema(shipped)
+    checked = 0
     for path in sorted((ROOT / "instances").rglob("*.json")):
-        if path.parent.name == "radios":
+        if path.parent.name == "radios" or path.name == "suite.json":
             continue
         jsonschema.validate(json.loads(path.read_text()), shipped)
+        checked += 1
+    assert checked >= 5 + 48 + 420
 
 
 def test_schema_rejects_what_the_reader_rejects(base_document):
