@@ -27,6 +27,7 @@ import numpy as np
 from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
 from skyhaul_opt.geometry import TWO_PI, sector_boundaries, serving_radio
 from skyhaul_opt.heuristics.sector_planner import ChainPlan, SectorPlanner
+from skyhaul_opt.heuristics.spacing import make_room
 from skyhaul_opt.heuristics.zigzag import (
     chain_points,
     chain_yaw,
@@ -145,28 +146,6 @@ def plan_at(instance: Instance, yaw: float, target: float) -> tuple[dict, dict] 
     return plans, sector
 
 
-def _make_room(point: np.ndarray, placed: np.ndarray, safety: float) -> np.ndarray:
-    """Move a relay sideways, away from UAVs placed before it, to keep the safety distance.
-
-    Chains towards applications on similar bearings run side by side and can put relays a
-    few metres apart; a sideways step of about the safety distance changes the links little
-    (the verifier then checks them) and keeps the UAVs apart.
-    """
-    margin = 1.05 * safety
-    for _ in range(8):
-        gaps = np.hypot(placed[:, 0] - point[0], placed[:, 1] - point[1])
-        k = int(np.argmin(gaps))
-        if gaps[k] >= margin:
-            return point
-        away = point - placed[k]
-        norm = float(np.hypot(*away))
-        if norm < 1e-9:  # on top of it: step perpendicular to the ray from the GS
-            away = np.array([-point[1], point[0]])
-            norm = float(np.hypot(*away)) or 1.0
-        point = placed[k] + away / norm * margin
-    return point
-
-
 def build_chains(instance: Instance, gs_yaw: float, plans: dict[str, ChainPlan]) -> Configuration:
     """The configuration of one relay chain per application (shared by its sessions)."""
     delta = half_turn(instance.relay_radios)
@@ -179,7 +158,7 @@ def build_chains(instance: Instance, gs_yaw: float, plans: dict[str, ChainPlan])
         points = chain_points(np.zeros(2), app.position, plan.hops, delta, plan.side)
         moved = []
         for point in points:
-            point = _make_room(point, placed, instance.flight.safety_distance)
+            point = make_room(point, placed, instance.flight.safety_distance)
             placed = np.vstack([placed, point])
             moved.append(point)
         points = moved

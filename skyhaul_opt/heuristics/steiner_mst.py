@@ -26,6 +26,7 @@ from scipy.sparse.csgraph import breadth_first_order, minimum_spanning_tree
 from skyhaul_opt.configuration.model import PathShare, SolverOutput
 from skyhaul_opt.errors import NoSolutionError
 from skyhaul_opt.heuristics.orient_all import orient_configuration
+from skyhaul_opt.heuristics.spacing import make_room
 from skyhaul_opt.heuristics.zigzag import chain_points, half_turn, hops_for_length
 from skyhaul_opt.instance.model import GS_ID, Instance
 from skyhaul_opt.verifier import verify
@@ -82,8 +83,15 @@ def solve_steiner_mst(instance: Instance, max_hop_m: float | None = None) -> Sol
     has_children = {int(p) for p in parent if p > 0}
 
     relays: list[tuple[str, float, float]] = []
+    safety = instance.flight.safety_distance
 
     def new_relay(point) -> str:
+        # relays of edges that meet (at a hub or the GS) may fall closer than the safety
+        # distance: only those move, so every layout that was valid stays as it is
+        point = np.asarray(point, dtype=float)
+        placed = np.vstack([points, np.array([r[1:] for r in relays]).reshape(-1, 2)])
+        if np.min(np.hypot(*(placed - point).T)) < safety:
+            point = make_room(point, placed, safety)
         rid = f"R{len(relays) + 1}"
         relays.append((rid, float(point[0]), float(point[1])))
         return rid
@@ -91,7 +99,6 @@ def solve_steiner_mst(instance: Instance, max_hop_m: float | None = None) -> Sol
     # where the tree passes through an application, its traffic goes through a hub beside it
     anchor = {0: GS_ID}
     anchor_point = {0: points[0]}
-    safety = instance.flight.safety_distance
     for node in range(1, len(points)):
         if node in has_children:
             toward = points[parent[node]] - points[node]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -12,6 +13,7 @@ from skyhaul_opt.heuristics.maxcap import solve_maxcap
 from skyhaul_opt.heuristics.steiner_mst import mst_relay_count, solve_steiner_mst, spanning_tree
 from skyhaul_opt.heuristics.two_step import solve_two_step
 from skyhaul_opt.instance import instance_from_document
+from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier import verify
 
 
@@ -109,3 +111,22 @@ def test_steiner_mst_max_hop_parameter(hop):
     instance = _instance([(0.0, 800.0, 200.0)])
     out = solve_steiner_mst(instance, max_hop_m=hop)
     assert out.statistics["mst_relays"] == math.ceil(800.0 / hop) - 1
+
+
+def test_steiner_mst_keeps_relays_of_meeting_edges_apart():
+    """Short hops put relays of two tree edges 8 m apart near a hub; they are moved apart.
+
+    Found by ``benchmarks/steiner_hop_sweep.py`` (100 m hops, a 20-application zone): the
+    verifier used to reject the tree for relays closer than the safety distance.
+    """
+    from pathlib import Path
+
+    from skyhaul_opt.instance import read_instance
+
+    path = Path(__file__).resolve().parents[2] / "instances/paradise/paradise-z02-t05-a20.json"
+    instance = read_instance(path)
+    solution, report = solve(instance, "steiner-mst", None, {"max_hop_m": 100.0})
+    assert report.feasible
+    nodes = list(solution.configuration.nodes.values())
+    gaps = [math.dist((a.x, a.y), (b.x, b.y)) for a, b in itertools.combinations(nodes, 2)]
+    assert min(gaps) >= instance.flight.safety_distance
