@@ -125,7 +125,7 @@ def colour_conflicts(
     conflicts
         The conflict graph.
     exact_limit
-        Largest graph (vertices) given to the exact MILP.
+        Most moves (vertices of the conflict graph) given to the exact MILP.
     time_limit
         Seconds allowed to the MILP.
     """
@@ -137,7 +137,7 @@ def colour_conflicts(
     method, optimal, chosen = "dsatur", colours == bound, greedy
     if optimal:
         method = "dsatur (meets the clique bound)"
-    elif graph.number_of_nodes() <= exact_limit:
+    elif len(conflicts.moves) <= exact_limit:  # moves only, not the STAY vertex
         for k in range(bound, colours):
             status, exact = _milp(graph, k, time_limit)
             if status == "optimal":
