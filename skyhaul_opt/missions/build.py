@@ -135,10 +135,16 @@ def barriers(plan: PlanFile, options: MissionOptions) -> list[Barrier]:
     return out
 
 
-def _own_durations(vehicle: VehicleSpec, instance: Instance, operating: float) -> list[float]:
-    """The vehicle's planned climb, flight and descent times (s)."""
+def _own_durations(
+    vehicle: VehicleSpec, instance: Instance, operating: float, lift: float = 0.0
+) -> list[float]:
+    """The vehicle's climb, flight and descent times (s).
+
+    ``lift`` is its home's elevation above the GS take-off point: a vehicle launched from a
+    lower home climbs farther.
+    """
     flight = instance.flight
-    z0 = 0.0 if vehicle.start.on_ground else operating
+    z0 = lift if vehicle.start.on_ground else operating
     z1 = 0.0 if vehicle.end.on_ground else operating
     layer = vehicle.layer_altitude_m
     return [
@@ -148,10 +154,19 @@ def _own_durations(vehicle: VehicleSpec, instance: Instance, operating: float) -
     ]
 
 
-def check_plan_timing(plan: PlanFile, instance: Instance) -> None:
-    """The plan's phases must leave every vehicle time for its own moves at these speeds."""
+def check_plan_timing(
+    plan: PlanFile, instance: Instance, lifts: dict[str, float] | None = None
+) -> None:
+    """The plan's phases must leave every vehicle time for its own moves at these speeds.
+
+    ``lifts`` gives, per vehicle, its home's elevation above the GS take-off point (0 when
+    missing): a launch from a lower home needs a longer climb.
+    """
+    lifts = lifts or {}
     for vehicle in plan.vehicles:
-        own = _own_durations(vehicle, instance, plan.operating_altitude_m)
+        own = _own_durations(
+            vehicle, instance, plan.operating_altitude_m, lifts.get(vehicle.id, 0.0)
+        )
         for k, (phase, need) in enumerate(zip(plan.phases[:3], own, strict=True)):
             length = phase.end_s - phase.start_s
             if need > length + TIME_TOLERANCE_S:
@@ -159,7 +174,8 @@ def check_plan_timing(plan: PlanFile, instance: Instance) -> None:
                     plan.instance,
                     f"phases[{k}]",
                     f"lasts {length:.1f} s but {vehicle.id} needs {need:.1f} s at the"
-                    f" instance's speeds ({instance.source}): plan and instance do not match",
+                    f" instance's speeds ({instance.source}) from its home: plan, instance and"
+                    " homes do not match",
                 )
 
 
@@ -227,10 +243,12 @@ def vehicle_mission(
     build.command(
         DO_CHANGE_SPEED, (SPEED_TYPE_GROUND, instance.flight.horizontal_speed, -1, 0), "speed"
     )
-    if utc:
+    if utc and not vehicle.start.on_ground:
+        # a launch's takeoff is its phase 1: it starts climbing when its mission starts (at or
+        # before the start time); a start barrier after the climb could already have passed
         build.delay_until(times[0])
 
-    own = _own_durations(vehicle, instance, operating)
+    own = _own_durations(vehicle, instance, operating, build.lift)
     clock, departures = 0.0, []
     legs = [
         ((x0, y0, layer), "phase 1: to layer"),
@@ -248,10 +266,10 @@ def vehicle_mission(
             )
         build.at(NAV_WAYPOINT, x, y, up, (hold, 0, 0, start_heading), note)
         clock += hold
-        departures.append(clock)
         if utc:
             build.delay_until(times[k + 1])
             clock = times[k + 1].at_s
+        departures.append(clock)
     if options.firmware == "ardupilot":
         build.command(CONDITION_YAW, (end_heading, YAW_RATE_DEG_S, 0, 0), "phase 4: yaw")
     build.at(NAV_LOITER_UNLIM, x1, y1, operating, (0, 0, 0, end_heading), "hold position")

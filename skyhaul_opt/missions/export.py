@@ -28,6 +28,7 @@ from skyhaul_opt.missions.build import (
     check_plan_timing,
     vehicle_mission,
 )
+from skyhaul_opt.missions.flight import LateAtBarrierError, flown_trajectory
 from skyhaul_opt.missions.geodesy import LocalFrame
 from skyhaul_opt.missions.items import NAV_LAND, NAV_TAKEOFF
 from skyhaul_opt.missions.qgc_plan import plan_document, plan_text
@@ -39,6 +40,7 @@ FENCE_ALT_MAX_DEFAULT_M = 100.0
 FENCE_RADIUS_DEFAULT_M = 300.0
 ALTITUDE_TOLERANCE_M = 1e-6
 ROUND_TRIP_TOLERANCE = 1e-8
+HOME_TOLERANCE_M = 1.0
 
 FileFormat = Literal["plan", "wpl"]
 SUFFIX = {"plan": ".plan", "wpl": ".waypoints"}
@@ -87,6 +89,47 @@ def _check_safety(plan: PlanFile, instance: Instance) -> None:
                     f"{plan.instance}: {vehicle.id} takes off within {safety:g} m of where"
                     f" {other} starts; nothing written"
                 )
+
+
+def _check_homes(plan: PlanFile, options: MissionOptions, frame: LocalFrame) -> None:
+    """A vehicle launched from the ground takes off where its home is: at its depot slot."""
+    for vehicle in plan.vehicles:
+        home = options.homes.get(vehicle.id)
+        if home is None or not vehicle.start.on_ground:
+            continue
+        east, north = frame.to_local(home.lat, home.lon)
+        off = math.dist((float(east), float(north)), (vehicle.start.x, vehicle.start.y))
+        if off > HOME_TOLERANCE_M:
+            raise InputError(
+                "<argument>",
+                "--home",
+                f"{vehicle.id} takes off from its depot slot ({vehicle.start.x:.1f},"
+                f" {vehicle.start.y:.1f}) m; its home must be there, not {off:.1f} m away",
+            )
+
+
+def _check_flown(plan, instance, missions, options) -> None:
+    """Fly the missions as written and check them with the independent safety checker."""
+    by_id = {v.id: v for v in plan.vehicles}
+    flown = {}
+    for mission in missions:
+        vehicle = by_id[mission.vehicle]
+        lift = mission.home.amsl - instance.origin.amsl
+        ground = (*mission.home_local, lift) if vehicle.start.on_ground else None
+        air = None if ground else (vehicle.start.x, vehicle.start.y, plan.operating_altitude_m)
+        try:
+            flown[mission.vehicle] = flown_trajectory(
+                mission, instance, ground, air, options.start_utc
+            )
+        except LateAtBarrierError as late:
+            raise UnsafeExportError(f"{plan.instance}: {late}; nothing written") from None
+    report = check_separation(flown, instance.flight.safety_distance)
+    if not report.safe:
+        first = report.violations[0]
+        raise UnsafeExportError(
+            f"{plan.instance}: flying the files as written, {first.first} and {first.second}"
+            f" come {first.distance:.2f} m apart at t = {first.time:.1f} s; nothing written"
+        )
 
 
 def _check_altitudes(mission: VehicleMission, instance: Instance, source: str) -> list[str]:
@@ -164,10 +207,13 @@ def export_missions(
     if unknown:
         raise InputError("<argument>", "--home", f"no vehicle {unknown[0]!r} in the plan")
     _check_safety(plan, instance)
-    check_plan_timing(plan, instance)
     frame = LocalFrame(instance.origin)
+    _check_homes(plan, options, frame)
+    lifts = {v: home.amsl - instance.origin.amsl for v, home in options.homes.items()}
+    check_plan_timing(plan, instance, lifts)
     times = barriers(plan, options)
     missions = [vehicle_mission(v, plan, instance, frame, options, times) for v in plan.vehicles]
+    _check_flown(plan, instance, missions, options)
 
     warnings: list[str] = []
     files: dict[str, str] = {}
@@ -267,7 +313,23 @@ def _manifest(instance, plan, file_format, options, times, missions, files, warn
 def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path]:
     """Write every mission file, then the manifest, each atomically; return the paths."""
     out = Path(directory)
+    if out.exists() and not out.is_dir():
+        raise InputError("<argument>", "--out", f"{out} exists and is not a folder")
     out.mkdir(parents=True, exist_ok=True)
+    stale = sorted(
+        p.name
+        for suffix in SUFFIX.values()
+        for p in out.glob(f"*{suffix}")
+        if p.name not in export.files
+    )
+    if stale:
+        raise InputError(
+            "<argument>",
+            "--out",
+            f"{out} holds mission files of another export ({', '.join(stale[:3])}): use an"
+            " empty folder",
+        )
+    (out / "missions.json").unlink(missing_ok=True)  # no manifest until every file is written
     paths = []
     for name, text in export.files.items():
         atomic_write_text(out / name, text)

@@ -12,8 +12,10 @@ from skyhaul_opt.cli import main
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.migration import plan_migration
 from skyhaul_opt.migration.plan_file import PlanFile, plan_document
-from skyhaul_opt.missions import Home, MissionOptions, export_missions
+from skyhaul_opt.missions import Home, MissionOptions, export_missions, write_export
 from skyhaul_opt.missions.export import UnsafeExportError
+from skyhaul_opt.missions.geodesy import LocalFrame
+from skyhaul_opt.missions.items import NAV_DELAY, NAV_WAYPOINT
 
 PAPER = Path(__file__).resolve().parents[2] / "instances" / "paper"
 START = dt.datetime(2026, 12, 14, 10, 0, 0, tzinfo=dt.UTC)
@@ -160,3 +162,71 @@ def test_a_file_that_does_not_read_back_as_built_is_refused(exp3, monkeypatch, f
         monkeypatch.setattr(export_module, "plan_document", shifted)
     with pytest.raises(UnsafeExportError, match="reads back"):
         export_missions(instance, plan, file_format, MissionOptions())
+
+
+def test_files_that_fly_other_than_the_trajectories_are_refused(exp3):
+    """A plan whose GS is put on layer 1 (trajectory left at 60 m) passes read_plan's checks.
+
+    Its files make the GS climb to 70 m over the origin, where R1 crosses: flying the files as
+    written (not the plan's trajectories) finds it, and nothing is exported.
+    """
+    instance, plan, _ = exp3
+    edited = plan.model_copy(deep=True)
+    gs = next(v for v in edited.vehicles if v.role == "gs")
+    relay = next(v for v in edited.vehicles if v.role == "relay")
+    gs.layer, gs.layer_altitude_m = relay.layer, relay.layer_altitude_m
+    with pytest.raises(UnsafeExportError, match="flying the files as written, GS and R1"):
+        export_missions(instance, edited)
+
+
+def test_a_lower_home_that_makes_a_launch_climb_longer_than_its_phase_is_refused(exp3):
+    """A launched vehicle 30 m below the origin climbs 30 m more than planned: one-line error."""
+    instance, _, ground = exp3
+    vehicle = next(v for v in ground.vehicles if v.start.on_ground and v.role == "relay")
+    frame = LocalFrame(instance.origin)
+    lat, lon = frame.to_geodetic(vehicle.start.x, vehicle.start.y)
+    home = Home(float(lat), float(lon), instance.origin.amsl - 30.0)
+    with pytest.raises(InputError, match=rf"phases\[0\].*{vehicle.id} needs"):
+        export_missions(instance, ground, options=MissionOptions(homes={vehicle.id: home}))
+
+
+def test_a_home_away_from_a_launch_slot_is_refused(exp3):
+    """A vehicle taking off from the ground takes off at its home: it must be its depot slot."""
+    instance, _, ground = exp3
+    vehicle = next(v for v in ground.vehicles if v.start.on_ground and v.role == "application")
+    home = Home(instance.origin.lat, instance.origin.lon, instance.origin.amsl)
+    with pytest.raises(InputError, match=f"{vehicle.id} takes off from its depot slot"):
+        export_missions(instance, ground, options=MissionOptions(homes={vehicle.id: home}))
+
+
+def test_launches_have_no_start_barrier_and_every_utc_barrier_is_met(exp3):
+    """UTC sync: a launch climbs as its mission starts (no start NAV_DELAY that could pass).
+
+    The manifest's departures are the barrier times, and flying the files with their delays
+    meets every barrier (the export would refuse otherwise).
+    """
+    instance, _, ground = exp3
+    export = export_missions(instance, ground, "wpl", MissionOptions("ardupilot", "utc", START))
+    barriers = [b["at_s"] for b in export.manifest["sync"]["barriers"]]
+    by_id = {v.id: v for v in ground.vehicles}
+    for mission in export.missions:
+        commands = [item.command for item in mission.items]
+        first_delay = commands.index(NAV_DELAY)
+        first_waypoint = commands.index(NAV_WAYPOINT)
+        if by_id[mission.vehicle].start.on_ground:
+            assert first_waypoint < first_delay, mission.vehicle
+        else:
+            assert first_delay < first_waypoint, mission.vehicle
+        landing = by_id[mission.vehicle].end.on_ground
+        expected = barriers[1:3] if landing else barriers[1:4]
+        assert mission.departures_s[: len(expected)] == pytest.approx(expected)
+
+
+def test_an_export_into_a_folder_of_another_export_is_refused(exp3, tmp_path):
+    """Files of another export would sit beside the new manifest: refused; the same is fine."""
+    instance, plan, ground = exp3
+    write_export(export_missions(instance, ground), tmp_path)
+    write_export(export_missions(instance, ground), tmp_path)  # the same files again: fine
+    (tmp_path / "R9.plan").write_text("{}")
+    with pytest.raises(InputError, match="mission files of another export"):
+        write_export(export_missions(instance, plan), tmp_path)
