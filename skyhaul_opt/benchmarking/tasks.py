@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from skyhaul_opt.configuration.model import Configuration
-from skyhaul_opt.errors import SkyhaulError
+from skyhaul_opt.errors import InfeasibleInstanceError, NoSolutionError, SkyhaulError
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.solve import solve
 
@@ -42,7 +42,12 @@ def run_method(
     try:
         solution, report = solve(instance, method, target, options)
     except SkyhaulError as error:
-        status = "infeasible" if error.exit_code == 3 else f"error ({type(error).__name__})"
+        if isinstance(error, InfeasibleInstanceError):
+            status = "infeasible"  # proved before any solver ran
+        elif isinstance(error, NoSolutionError):
+            status = "no solution"  # the method found nothing the verifier accepts
+        else:
+            status = f"error ({type(error).__name__})"
         return MethodRun(method, status, time.perf_counter() - begin)
     return MethodRun(
         method,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import hashlib
 import shlex
 from pathlib import Path
 
@@ -45,6 +46,14 @@ def _suite_folder(text: str) -> Path:
     return folder
 
 
+def _fingerprint(paths: list[Path]) -> str:
+    """SHA-256 over the instance files' names and bytes, in suite order."""
+    digest = hashlib.sha256()
+    for path in paths:
+        digest.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()
+
+
 def _check_same_run(path: Path, run: dict) -> None:
     """A resumed run must have the suite and parameters of the results it adds to."""
     from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
@@ -55,8 +64,8 @@ def _check_same_run(path: Path, run: dict) -> None:
             raise InputError(
                 str(path),
                 "parameters",
-                f"the results there were made with {before}, not {run}: use another --out"
-                " or remove them",
+                "the results there were made for another suite, seed, set of instances or"
+                " parameters: use another --out or remove them",
             )
         return
     atomic_write_text(path, dumps_json(run))
@@ -93,11 +102,17 @@ def run(args: argparse.Namespace) -> int:
     if args.kind == "gap":
         parameters = gap.GapParameters(time_limit=args.time_limit)
         work, fields = gap.gap_work(parameters), gap.FIELDS
-        recorded = f"MILP time limit {parameters.time_limit:g} s, HiGHS threads 1"
+        recorded = f"MILP time limit {parameters.time_limit!r} s, HiGHS threads 1"
     else:
         work, fields = sim.sim_work(), sim.FIELDS
         recorded = "methods " + ", ".join(sim.METHODS)
-    _check_same_run(out / f"{args.kind}_run.json", {"suite": suite, "parameters": recorded})
+    run_record = {
+        "suite": suite,
+        "seed": manifest.get("seed"),
+        "instances_sha256": _fingerprint(paths),
+        "parameters": recorded,
+    }
+    _check_same_run(out / f"{args.kind}_run.json", run_record)
     results = ResultsFile(out / f"{args.kind}.csv", fields)
     times = ResultsFile(out / f"{args.kind}_times.csv", ("method", "seconds"))
     rows, timings = run_tasks(paths, work, results, times, args.jobs, not args.no_progress)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 
 from skyhaul_opt.errors import InputError
@@ -58,6 +59,10 @@ def _home(text: str) -> tuple[str, Home]:
         lat, lon, amsl = (float(v) for v in values.split(","))
     except ValueError:
         raise InputError("<argument>", "--home", f"must be ID=LAT,LON,AMSL, got {text!r}") from None
+    if not all(math.isfinite(v) for v in (lat, lon, amsl)):
+        raise InputError(
+            "<argument>", "--home", f"latitude, longitude and AMSL must be finite in {text!r}"
+        )
     if not (-90 <= lat <= 90 and -180 <= lon <= 180):
         raise InputError("<argument>", "--home", f"latitude/longitude out of range in {text!r}")
     return vehicle, Home(lat, lon, amsl)
@@ -76,6 +81,10 @@ def run(args: argparse.Namespace) -> int:
         margin_s=args.margin,
         homes=dict(_home(h) for h in args.home),
     )
+    if not (math.isfinite(args.fence_margin) and args.fence_margin >= 0):
+        raise InputError(
+            "<argument>", "--fence-margin", f"must be a finite number >= 0, got {args.fence_margin}"
+        )
     export = export_missions(instance, plan, args.file_format, options, args.fence_margin)
     paths = write_export(export, args.out)
     for warning in export.warnings:

@@ -60,7 +60,24 @@ class ParsedItem:
     autocontinue: int
 
 
+# the commands of MISSIONS.md ("Commands and frames")
+KNOWN_COMMANDS = frozenset(
+    {
+        mavlink.MAV_CMD_NAV_TAKEOFF,
+        mavlink.MAV_CMD_NAV_WAYPOINT,
+        mavlink.MAV_CMD_NAV_LOITER_UNLIM,
+        mavlink.MAV_CMD_CONDITION_YAW,
+        mavlink.MAV_CMD_NAV_DELAY,
+        mavlink.MAV_CMD_DO_CHANGE_SPEED,
+        mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH,
+        mavlink.MAV_CMD_NAV_LAND,
+    }
+)
+
+
 def _check_item(item: ParsedItem, firmware: int, first: bool, fail) -> None:
+    if item.command not in KNOWN_COMMANDS:
+        fail(f"command {item.command} is not one MISSIONS.md lists")
     if item.command in POSITIONAL:
         if item.frame != mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT:
             fail(f"command {item.command} needs frame 3 (relative altitude), got {item.frame}")

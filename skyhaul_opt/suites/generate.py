@@ -98,6 +98,11 @@ def read_suite(folder: str | os.PathLike[str]) -> tuple[dict[str, Any], list[Pat
     instances = manifest.get("instances")
     if not isinstance(instances, list) or not all(isinstance(f, str) for f in instances):
         raise InputError(str(manifest_path), "instances", "must be a list of file names")
+    for k, name in enumerate(instances):
+        if Path(name).name != name or name in instances[:k]:
+            raise InputError(
+                str(manifest_path), f"instances[{k}]", f"{name!r}: a plain, unique file name"
+            )
     paths = [root / name for name in instances]
     for path in paths:
         if not path.is_file():

@@ -28,6 +28,7 @@ EXPECTED = {
     "header-not-110.waypoints": "must be exactly 'QGC WPL 110'",
     "waypoint-in-frame-2.waypoints": "command 16 needs frame 3",
     "hold-under-one-second.waypoints": "waypoint hold 0.0 s",
+    "unknown-command.waypoints": "command 31337 is not one MISSIONS.md lists",
     "seq-gap.waypoints": "seq 7, expected 4",
     "takeoff-not-first.waypoints": "first item must be NAV_TAKEOFF",
     "missing-rally-points.plan": "missing key 'rallyPoints'",
