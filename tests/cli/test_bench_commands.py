@@ -187,7 +187,7 @@ def test_gap_end_to_end_on_two_one_application_instances(tmp_path):
     report = (out / "gap_report.md").read_text()
     assert "**the MILP proved optimality on 2 of 2 instances**" in report
     assert f"- command: `skyhaul bench gap {suite} --jobs 1 --time-limit 20 --out {out}`" in report
-    assert "- parameters: MILP time limit 20 s, HiGHS threads 1" in report
+    assert "- parameters: MILP time limit 20.0 s, HiGHS threads 1" in report
     assert (out / "gap.png").read_bytes()[:4] == b"\x89PNG"
     assert (out / "gap_times.csv").is_file()
 
