@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import datetime as dt
 import math
 import sys
 
@@ -89,6 +90,15 @@ def run(args: argparse.Namespace) -> int:
     paths = write_export(export, args.out)
     for warning in export.warnings:
         print(f"warning: {warning}", file=sys.stderr)
+    if start is not None and sync == "utc":
+        ahead = (start - dt.datetime.now(dt.UTC)).total_seconds()
+        if not 0 <= ahead <= 86400:
+            print(
+                f"warning: --start-utc is {ahead / 3600:+.1f} h from now; NAV_DELAY carries only"
+                " the time of day, so the vehicles wait for its next occurrence: upload within"
+                " 24 h before the start",
+                file=sys.stderr,
+            )
     sync_info = export.manifest["sync"]
     print(f"vehicles    {len(export.missions)} ({args.firmware}, .{args.file_format})")
     print(f"sync        {sync} (margin {args.margin:g} s per phase)")
