@@ -18,7 +18,9 @@ import numpy as np
 
 from skyhaul_opt.formulations.matrix_model import MatrixModel
 
-_state = {"threads": None}
+# HiGHS keeps one global thread scheduler, sized by the first run; a run asking for another
+# thread count (None: HiGHS's default) must reset it, or HiGHS refuses to solve
+_state: dict = {"used": False, "threads": None}
 
 
 @dataclass(frozen=True)
@@ -92,10 +94,9 @@ def _silenced_stdout() -> Iterator[None]:
 
 def new_highs(settings: SolverSettings) -> highspy.Highs:
     """A configured HiGHS instance (the thread scheduler reset when the count changes)."""
-    if settings.threads is not None and settings.threads != _state["threads"]:
-        if _state["threads"] is not None:
-            highspy.Highs.resetGlobalScheduler(True)
-        _state["threads"] = settings.threads
+    if _state["used"] and settings.threads != _state["threads"]:
+        highspy.Highs.resetGlobalScheduler(True)
+    _state["used"], _state["threads"] = True, settings.threads
     if settings.log:
         solver = highspy.Highs()
     else:
