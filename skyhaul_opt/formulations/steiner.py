@@ -17,13 +17,12 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.sparse import coo_matrix
 
 from skyhaul_opt.configuration.model import PathShare, SolverOutput
 from skyhaul_opt.errors import NoSolutionError
+from skyhaul_opt.formulations.binary_program import BinaryProgram
 from skyhaul_opt.formulations.grid import Discretization, GridParameters, discretize
 from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model
-from skyhaul_opt.formulations.matrix_model import MatrixModel
 from skyhaul_opt.formulations.variant import ColumnLayout
 from skyhaul_opt.heuristics.orient_all import orient_configuration
 from skyhaul_opt.instance.model import GS_ID, Instance
@@ -102,16 +101,8 @@ def grid_steiner(
     u0, x0 = 0, n_sites  # columns: u (sites), x (arcs)
     count = n_sites + n_arcs
 
-    rows, cols, vals, lo, hi = [], [], [], [], []
-
-    def add(entries, lower, upper):
-        r = len(lo)
-        for c, v in entries:
-            rows.append(r)
-            cols.append(c)
-            vals.append(v)
-        lo.append(lower)
-        hi.append(upper)
+    program = BinaryProgram(count)
+    add = program.add
 
     for s, session in enumerate(sessions):
         app = app_node[session.app]
@@ -134,21 +125,9 @@ def grid_steiner(
     if instance.max_relays is not None:
         add([(u0 + p, 1.0) for p in range(n_sites)], -np.inf, instance.max_relays)
 
-    cost = np.zeros(count)
-    cost[:n_sites] = 1.0
-    model = MatrixModel(
-        columns=ColumnLayout(z=0, x=x0, g=count, lam=None, w=None, v=None, count=count),
-        cost=cost,
-        lower=np.zeros(count),
-        upper=np.ones(count),
-        integer=np.ones(count, dtype=bool),
-        matrix=coo_matrix((vals, (rows, cols)), shape=(len(lo), count)).tocsc(),
-        row_lower=np.array(lo, dtype=float),
-        row_upper=np.array(hi, dtype=float),
-        row_blocks={},
-        sense="min",
-    )
-    outcome = solve_matrix_model(model, settings or SolverSettings())
+    program.cost[:n_sites] = 1.0
+    layout = ColumnLayout(z=0, x=x0, g=count, lam=None, w=None, v=None, count=count)
+    outcome = solve_matrix_model(program.model(layout), settings or SolverSettings())
     paths: dict[str, list[str]] = {}
     relays = None
     used = np.zeros(0, dtype=int)
@@ -176,7 +155,7 @@ def grid_steiner(
         sites=positions[used] if len(used) else np.zeros((0, 2)),
         paths=paths,
         seconds=time.perf_counter() - begin,
-        model_size={"sites": n_sites, "arcs": n_arcs, "constraints": len(lo)},
+        model_size={"sites": n_sites, "arcs": n_arcs, "constraints": program.rows},
     )
 
 

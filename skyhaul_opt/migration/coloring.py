@@ -19,12 +19,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import highspy
 import networkx as nx
 import numpy as np
-from scipy.sparse import coo_matrix
 
-from skyhaul_opt.formulations.highs_backend import SolverSettings, new_highs
+from skyhaul_opt.formulations.binary_program import BinaryProgram
+from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model
 from skyhaul_opt.migration.conflicts import ConflictGraph
 
 STAY = "STAY"
@@ -70,48 +69,22 @@ def _milp(graph: nx.Graph, colours: int, time_limit: float) -> tuple[str, dict |
     n, k = len(nodes), colours
     x = lambda v, c: v * k + c  # noqa: E731 - column of x[v, c]
     w = lambda c: n * k + c  # noqa: E731 - column of w[c]
-    count = n * k + k
-    rows, cols, vals, lo, hi = [], [], [], [], []
-
-    def row(entries, lower, upper):
-        r = len(lo)
-        for c, v in entries:
-            rows.append(r)
-            cols.append(c)
-            vals.append(v)
-        lo.append(lower)
-        hi.append(upper)
-
+    program = BinaryProgram(n * k + k)
+    program.cost[n * k :] = 1.0
     for v in range(n):
-        row([(x(v, c), 1.0) for c in range(k)], 1, 1)
+        program.add([(x(v, c), 1.0) for c in range(k)], 1, 1)
     for a, b in graph.edges:
         for c in range(k):
-            row([(x(index[a], c), 1.0), (x(index[b], c), 1.0), (w(c), -1.0)], -np.inf, 0)
+            program.add([(x(index[a], c), 1.0), (x(index[b], c), 1.0), (w(c), -1.0)], -np.inf, 0)
     for c in range(k - 1):
-        row([(w(c), 1.0), (w(c + 1), -1.0)], 0, np.inf)
-    row([(x(0, 0), 1.0)], 1, 1)  # STAY takes colour 0
-    matrix = coo_matrix((vals, (rows, cols)), shape=(len(lo), count)).tocsc()
-    lp = highspy.HighsLp()
-    lp.num_col_, lp.num_row_ = count, len(lo)
-    cost = np.zeros(count)
-    cost[n * k :] = 1.0
-    inf = highspy.kHighsInf
-    lp.col_cost_, lp.col_lower_, lp.col_upper_ = cost, np.zeros(count), np.ones(count)
-    lp.row_lower_ = np.where(np.isneginf(lo), -inf, lo)
-    lp.row_upper_ = np.where(np.isposinf(hi), inf, hi)
-    lp.a_matrix_.format_ = highspy.MatrixFormat.kColwise
-    lp.a_matrix_.start_, lp.a_matrix_.index_ = matrix.indptr, matrix.indices
-    lp.a_matrix_.value_ = matrix.data
-    lp.integrality_ = [highspy.HighsVarType.kInteger] * count
-    solver = new_highs(SolverSettings(time_limit=time_limit))
-    solver.passModel(lp)
-    solver.run()
-    status = solver.getModelStatus()
-    if status == highspy.HighsModelStatus.kInfeasible:
+        program.add([(w(c), 1.0), (w(c + 1), -1.0)], 0, np.inf)
+    program.add([(x(0, 0), 1.0)], 1, 1)  # STAY takes colour 0
+    outcome = solve_matrix_model(program.model(), SolverSettings(time_limit=time_limit))
+    if outcome.status == "infeasible":
         return "infeasible", None
-    if status != highspy.HighsModelStatus.kOptimal:
+    if outcome.status != "optimal" or outcome.values is None:
         return "unknown", None
-    values = np.array(solver.getSolution().col_value)[: n * k].reshape(n, k)
+    values = outcome.values[: n * k].reshape(n, k)
     return "optimal", {node: int(np.argmax(values[index[node]])) for node in nodes}
 
 
