@@ -19,7 +19,7 @@ from typing import Literal
 from skyhaul_opt.errors import InputError, SkyhaulError
 from skyhaul_opt.fileio import atomic_write_text, dumps_json
 from skyhaul_opt.instance.model import Instance
-from skyhaul_opt.migration.plan_file import PlanFile, trajectories
+from skyhaul_opt.migration.plan_file import PlanFile
 from skyhaul_opt.migration.safety import check_separation
 from skyhaul_opt.missions.build import (
     MissionOptions,
@@ -67,28 +67,6 @@ class Export:
     files: dict[str, str]  # file name -> text
     manifest: dict
     warnings: list[str] = field(default_factory=list)
-
-
-def _check_safety(plan: PlanFile, instance: Instance) -> None:
-    report = check_separation(trajectories(plan), instance.flight.safety_distance)
-    if not report.safe:
-        first = report.violations[0]
-        raise UnsafeExportError(
-            f"{plan.instance}: plan is unsafe: {first.first} and {first.second} come"
-            f" {first.distance:.2f} m apart at t = {first.time:.1f} s; nothing written"
-        )
-    safety = instance.flight.safety_distance
-    starts = {v.id: (v.start.x, v.start.y) for v in plan.vehicles}
-    for vehicle in plan.vehicles:
-        if not vehicle.start.on_ground:
-            continue
-        # a launch climbs at its slot as soon as its mission starts, before the start barrier
-        for other, where in starts.items():
-            if other != vehicle.id and math.dist(where, starts[vehicle.id]) < safety - 1e-9:
-                raise UnsafeExportError(
-                    f"{plan.instance}: {vehicle.id} takes off within {safety:g} m of where"
-                    f" {other} starts; nothing written"
-                )
 
 
 def _check_homes(plan: PlanFile, options: MissionOptions, frame: LocalFrame) -> None:
@@ -185,7 +163,7 @@ def export_missions(
         No geodetic origin, a firmware and format or sync that do not fit, an altitude outside
         the band, a plan that does not match the instance.
     UnsafeExportError
-        The plan fails the independent safety check.
+        The missions, flown as written, fail the independent safety check or miss a barrier.
     """
     options = options or MissionOptions()
     options.check()
@@ -206,7 +184,6 @@ def export_missions(
     unknown = sorted(set(options.homes) - {v.id for v in plan.vehicles})
     if unknown:
         raise InputError("<argument>", "--home", f"no vehicle {unknown[0]!r} in the plan")
-    _check_safety(plan, instance)
     frame = LocalFrame(instance.origin)
     _check_homes(plan, options, frame)
     lifts = {v: home.amsl - instance.origin.amsl for v, home in options.homes.items()}
