@@ -63,7 +63,7 @@ class ResultsFile:
         """The complete tasks already in the file (the file is repaired in place first)."""
         if not self.path.exists():
             return {}
-        text = self.path.read_text(encoding="utf-8")
+        original = text = self.path.read_text(encoding="utf-8")
         if text and not text.endswith("\n"):
             text = text[: text.rfind("\n") + 1]  # a torn last line
         reader = csv.DictReader(io.StringIO(text))
@@ -81,7 +81,9 @@ class ResultsFile:
             groups.setdefault(row[KEY], []).append(row)
         done = {k: rows for k, rows in groups.items() if len(rows) == int(rows[0][COUNT])}
         kept = [row for rows in done.values() for row in rows]
-        atomic_write_text(self.path, ",".join(self.header) + "\n" + _render(self.header, kept))
+        repaired = ",".join(self.header) + "\n" + _render(self.header, kept)
+        if repaired != original:
+            atomic_write_text(self.path, repaired)  # only when a torn or short task was dropped
         return done
 
     def append(self, key: str, rows: list[dict]) -> None:

@@ -8,6 +8,7 @@ from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.errors import InputError, NoSolutionError
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.migration import plan_migration, write_plan
+from skyhaul_opt.migration.matching import METHODS
 from skyhaul_opt.verifier import verify
 
 
@@ -38,7 +39,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--matching",
-        choices=("threshold", "paper"),
+        choices=METHODS,
         default="threshold",
         help="M2BM first pass: fast threshold search or the paper's algorithm",
     )

@@ -7,6 +7,8 @@ from collections.abc import Sequence
 import numpy as np
 from matplotlib.axes import Axes
 
+from skyhaul_opt.benchmarking.summary import number
+
 METHOD_COLOURS = {
     "steiner-mst": "tab:grey",
     "maxcap": "tab:red",
@@ -26,12 +28,6 @@ def _axes(ax: Axes | None) -> Axes:
     return ax
 
 
-def _number(value) -> float | None:
-    if value in (None, ""):
-        return None
-    return float(value)
-
-
 def _cdf(rows: Sequence[dict], column: str, scale: float, ax: Axes | None, xlabel: str) -> Axes:
     ax = _axes(ax)
     sizes = sorted({int(r["apps"]) for r in rows})
@@ -39,7 +35,7 @@ def _cdf(rows: Sequence[dict], column: str, scale: float, ax: Axes | None, xlabe
     for method in methods:
         for k, size in enumerate(sizes):
             values = [
-                _number(r[column])
+                number(r[column])
                 for r in rows
                 if r["method"] == method and int(r["apps"]) == size and r["status"] == "ok"
             ]
