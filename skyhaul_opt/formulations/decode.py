@@ -21,6 +21,7 @@ from skyhaul_opt.formulations.tables import Tables
 from skyhaul_opt.formulations.variant import Variant, terminals
 from skyhaul_opt.geometry import serving_radio
 from skyhaul_opt.instance.model import GS_ID
+from skyhaul_opt.instance.naming import relay_namer
 
 ON = 0.5  # binary threshold
 FLOW_EPS = 1e-7
@@ -116,10 +117,11 @@ def decode(
     for index, app in enumerate(tables.instance.applications, start=1):
         names[index] = app.id
     relays = []
+    name = relay_namer(tables.instance)
     for number, node in enumerate(used_sites, start=1):
-        names[node] = f"R{number}"
+        names[node] = name(number)
         x_, y_ = tables.positions[node]
-        relays.append(NodePose(f"R{number}", float(x_), float(y_), chosen_yaw.get(node, 0.0)))
+        relays.append(NodePose(names[node], float(x_), float(y_), chosen_yaw.get(node, 0.0)))
     routes = {
         tables.sessions[s].id: tuple(PathShare(tuple(names[n] for n in p), f) for p, f in shares)
         for s, shares in node_paths.items()

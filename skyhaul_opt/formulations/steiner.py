@@ -26,6 +26,7 @@ from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_
 from skyhaul_opt.formulations.variant import ColumnLayout
 from skyhaul_opt.heuristics.orient_all import orient_configuration
 from skyhaul_opt.instance.model import GS_ID, Instance
+from skyhaul_opt.instance.naming import relay_namer
 
 
 @dataclass
@@ -146,7 +147,8 @@ def grid_steiner(
         used = np.array(sorted(used_nodes), dtype=int)
         relays = len(used)
         names = {0: GS_ID, **{i: a.id for i, a in enumerate(instance.applications, start=1)}}
-        names.update({int(v): f"R{k}" for k, v in enumerate(used, start=1)})
+        name = relay_namer(instance)
+        names.update({int(v): name(k) for k, v in enumerate(used, start=1)})
         paths = {sid: [names[v] for v in p] for sid, p in paths.items()}
     return SteinerResult(
         status=outcome.status,
@@ -174,7 +176,8 @@ def solve_milp_steiner(
     result = grid_steiner(instance, grid, settings)
     if result.relays is None:
         raise NoSolutionError(f"{instance.source}: milp-steiner: {result.status} on this grid")
-    relays = [(f"R{k}", float(x), float(y)) for k, (x, y) in enumerate(result.sites, start=1)]
+    name = relay_namer(instance)
+    relays = [(name(k), float(x), float(y)) for k, (x, y) in enumerate(result.sites, start=1)]
     routes = {sid: (PathShare(tuple(path), 1.0),) for sid, path in result.paths.items()}
     configuration = orient_configuration(instance, relays, routes)
     proven = "proven optimal" if result.status == "optimal" else result.status

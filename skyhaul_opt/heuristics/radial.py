@@ -34,6 +34,7 @@ from skyhaul_opt.heuristics.zigzag import (
     half_turn,
 )
 from skyhaul_opt.instance.model import GS_ID, Application, Instance
+from skyhaul_opt.instance.naming import relay_namer
 from skyhaul_opt.verifier import verify
 
 MAX_REPAIRS = 12
@@ -150,6 +151,7 @@ def build_chains(instance: Instance, gs_yaw: float, plans: dict[str, ChainPlan])
     """The configuration of one relay chain per application (shared by its sessions)."""
     delta = half_turn(instance.relay_radios)
     layout = instance.relay_radios
+    name = relay_namer(instance)
     relays: list[NodePose] = []
     chain_of: dict[str, list[str]] = {}
     placed = np.vstack([np.zeros(2), instance.app_positions])
@@ -171,7 +173,7 @@ def build_chains(instance: Instance, gs_yaw: float, plans: dict[str, ChainPlan])
                 math.atan2(before[1] - point[1], before[0] - point[0]),
                 math.atan2(after[1] - point[1], after[0] - point[0]),
             )
-            rid = f"R{len(relays) + 1}"
+            rid = name(len(relays) + 1)
             relays.append(NodePose(rid, float(point[0]), float(point[1]), yaw))
             ids.append(rid)
         chain_of[app.id] = ids

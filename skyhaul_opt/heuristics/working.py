@@ -17,6 +17,7 @@ from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
 from skyhaul_opt.geometry import serving_radio
 from skyhaul_opt.heuristics.solve_orient import Orientation, solve_orient
 from skyhaul_opt.instance.model import APP_RADIOS, GS_ID, Instance, RadioLayout
+from skyhaul_opt.instance.naming import relay_namer
 
 
 class Working:
@@ -33,6 +34,7 @@ class Working:
         self.demand = {s.id: s.demand for s in instance.sessions}
         self.app_of = {s.id: s.app for s in instance.sessions}
         self._counter = len(self.relays)
+        self._name = relay_namer(instance)
         self._adjacency: dict[str, dict[str, float]] | None = None
         self._through: dict[str, frozenset[str]] | None = None
 
@@ -93,7 +95,7 @@ class Working:
         """A relay id not used yet."""
         while True:
             self._counter += 1
-            rid = f"R{self._counter}"
+            rid = self._name(self._counter)
             if rid not in self.position:
                 return rid
 
@@ -161,13 +163,13 @@ class Working:
 
     # --- conversion ------------------------------------------------------------------
     def configuration(self) -> Configuration:
-        """The configuration (relays renumbered R1.. in order of first use on the routes)."""
+        """The configuration (relays renumbered from 1 in order of first use on the routes)."""
         order: list[str] = []
         for session in self.instance.sessions:
             for node in self.routes[session.id]:
                 if node in self.relays and node not in order:
                     order.append(node)
-        rename = {old: f"R{k}" for k, old in enumerate(order, start=1)}
+        rename = {old: self._name(k) for k, old in enumerate(order, start=1)}
         relays = tuple(
             NodePose(rename[r], float(self.position[r][0]), float(self.position[r][1]), self.yaw[r])
             for r in order
