@@ -110,3 +110,21 @@ def integer(minimum: int | None = None, maximum: int | None = None) -> Callable[
 # The ranges shared by several commands (documented in docs/formats.md).
 SEED = integer(0, 2**32 - 1)  # numpy's SeedSequence takes any non-negative int; 32 bits suffice
 SECONDS = real(above=0.0, maximum=7 * 24 * 3600.0)
+LAMBDA = real(0.0, 1.0)
+MAX_LENGTH_M = 100_000.0  # lengths and local coordinates: 100 km, as in instance files
+
+
+def point(text: str) -> tuple[float, float]:
+    """An argparse type for ``X,Y`` in metres, each finite and within 100 km of the GS."""
+    try:
+        x, y = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'must be "X,Y" in metres, got {_shown(text)!r}') from None
+    if not all(math.isfinite(v) and abs(v) <= MAX_LENGTH_M for v in (x, y)):
+        raise argparse.ArgumentTypeError(
+            f"X and Y must be finite and within {MAX_LENGTH_M:g} m, got {_shown(text)!r}"
+        )
+    return x, y
+
+
+point.__name__ = "point"

@@ -7,10 +7,17 @@ import datetime as dt
 import math
 import sys
 
+from skyhaul_opt.cli.arguments import MAX_LENGTH_M, real
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.migration import read_plan
 from skyhaul_opt.missions import Home, MissionOptions, export_missions, parse_utc, write_export
+from skyhaul_opt.missions.build import MIN_MARGIN_S
+
+# Ranges of the options (docs/formats.md); AMSL spans the Dead Sea shore to the highest airfields.
+MAX_MARGIN_S = 3600.0
+MIN_AMSL_M = -500.0
+MAX_AMSL_M = 9000.0
 
 
 def register(commands: argparse._SubParsersAction) -> None:
@@ -36,10 +43,10 @@ def register(commands: argparse._SubParsersAction) -> None:
     parser.add_argument("--start-utc", help="UTC start of the migration, e.g. 2026-12-14T10:00:00Z")
     parser.add_argument(
         "--margin",
-        type=float,
+        type=real(MIN_MARGIN_S, MAX_MARGIN_S),
         default=5.0,
         metavar="S",
-        help="slack added to every phase (s, at least 2; default 5)",
+        help=f"slack added to every phase (s, {MIN_MARGIN_S:g} to {MAX_MARGIN_S:g}; default 5)",
     )
     parser.add_argument(
         "--home",
@@ -49,7 +56,11 @@ def register(commands: argparse._SubParsersAction) -> None:
         help="a vehicle's home, when it is not the GS take-off point or its depot slot",
     )
     parser.add_argument(
-        "--fence-margin", type=float, default=30.0, metavar="M", help="geofence margin (m)"
+        "--fence-margin",
+        type=real(0.0, MAX_LENGTH_M),
+        default=30.0,
+        metavar="M",
+        help="geofence margin (m, >= 0; default 30)",
     )
     parser.set_defaults(run=run)
 
@@ -66,6 +77,12 @@ def _home(text: str) -> tuple[str, Home]:
         )
     if not (-90 <= lat <= 90 and -180 <= lon <= 180):
         raise InputError("<argument>", "--home", f"latitude/longitude out of range in {text!r}")
+    if not MIN_AMSL_M <= amsl <= MAX_AMSL_M:
+        raise InputError(
+            "<argument>",
+            "--home",
+            f"AMSL must lie in [{MIN_AMSL_M:g}, {MAX_AMSL_M:g}] m in {text!r}",
+        )
     return vehicle, Home(lat, lon, amsl)
 
 
@@ -82,10 +99,6 @@ def run(args: argparse.Namespace) -> int:
         margin_s=args.margin,
         homes=dict(_home(h) for h in args.home),
     )
-    if not (math.isfinite(args.fence_margin) and args.fence_margin >= 0):
-        raise InputError(
-            "<argument>", "--fence-margin", f"must be a finite number >= 0, got {args.fence_margin}"
-        )
     export = export_missions(instance, plan, args.file_format, options, args.fence_margin)
     paths = write_export(export, args.out)
     for warning in export.warnings:

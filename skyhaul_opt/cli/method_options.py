@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from skyhaul_opt.cli.arguments import MAX_LENGTH_M, SECONDS, integer, real
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.formulations.grid import GridParameters
@@ -12,21 +13,28 @@ from skyhaul_opt.formulations.highs_backend import SolverSettings
 
 GRID_DEFAULTS = GridParameters()
 
+# Ranges of the options (docs/formats.md); lengths up to MAX_LENGTH_M, as for positions.
+MAX_RELAYS = 10_000
+MAX_YAWS = 360
+MAX_THREADS = 256
+
 
 def add_method_arguments(parser: argparse.ArgumentParser) -> None:
     """Options for the MILP methods (grid, solver, variants)."""
     general = parser.add_argument_group("objective and heuristics")
     general.add_argument(
         "--budget",
-        type=int,
+        type=integer(0, MAX_RELAYS),
         default=None,
         help="maximize lambda with at most this many relays (two-step, air-part, milp)",
     )
     general.add_argument(
         "--yaw-step",
-        type=float,
+        type=real(0.0, 360.0),
         default=1.0,
-        help="uniform part of the GS yaw search, deg (two-step, air-part, maxcap; default 1)",
+        help="spacing of the uniform part of the GS yaw search, deg, in [0, 360] (two-step,"
+        " air-part, maxcap; default 1; 0: no uniform part, only the alignments and the"
+        " midpoints between sector changes)",
     )
     general.add_argument(
         "--no-refine",
@@ -35,7 +43,7 @@ def add_method_arguments(parser: argparse.ArgumentParser) -> None:
     )
     general.add_argument(
         "--max-hop",
-        type=float,
+        type=real(above=0.0, maximum=MAX_LENGTH_M),
         default=None,
         help="longest link of steiner-mst, m (default: the aligned range at the threshold)",
     )
@@ -43,39 +51,39 @@ def add_method_arguments(parser: argparse.ArgumentParser) -> None:
     grid.add_argument("--grid", choices=("polar", "square"), default=GRID_DEFAULTS.kind)
     grid.add_argument(
         "--ring-step",
-        type=float,
+        type=real(above=0.0, maximum=MAX_LENGTH_M),
         default=GRID_DEFAULTS.ring_step_m,
         help=f"polar ring spacing, m (default {GRID_DEFAULTS.ring_step_m:g})",
     )
     grid.add_argument(
         "--angle-step",
-        type=float,
+        type=real(above=0.0, maximum=360.0),
         default=GRID_DEFAULTS.angle_step_deg,
         help=f"polar angular step, deg (default {GRID_DEFAULTS.angle_step_deg:g})",
     )
     grid.add_argument(
         "--square-step",
-        type=float,
+        type=real(above=0.0, maximum=MAX_LENGTH_M),
         default=GRID_DEFAULTS.square_step_m,
         help=f"square grid spacing, m (default {GRID_DEFAULTS.square_step_m:g})",
     )
     grid.add_argument(
         "--segment-step",
-        type=float,
+        type=real(0.0, MAX_LENGTH_M),
         default=GRID_DEFAULTS.segment_step_m,
         help="points along each GS-application segment every this many m"
         f" (0: none; default {GRID_DEFAULTS.segment_step_m:g})",
     )
     grid.add_argument(
         "--corridor",
-        type=float,
+        type=real(0.0, MAX_LENGTH_M),
         default=GRID_DEFAULTS.corridor_m,
         help="keep grid points within this distance of a GS-application segment,"
-        f" m (default {GRID_DEFAULTS.corridor_m:g}; 0 or less: keep all)",
+        f" m (default {GRID_DEFAULTS.corridor_m:g}; 0: keep all)",
     )
     grid.add_argument(
         "--yaws",
-        type=int,
+        type=integer(1, MAX_YAWS),
         default=GRID_DEFAULTS.yaw_count,
         help=f"yaws per symmetry period (default {GRID_DEFAULTS.yaw_count})",
     )
@@ -104,9 +112,13 @@ def add_method_arguments(parser: argparse.ArgumentParser) -> None:
         default="matrix",
         help="build the model from numpy arrays (default) or with Pyomo",
     )
-    solver.add_argument("--time-limit", type=float, default=None, help="seconds")
-    solver.add_argument("--mip-gap", type=float, default=None, help="relative gap to stop at")
-    solver.add_argument("--threads", type=int, default=None)
+    solver.add_argument(
+        "--time-limit", type=SECONDS, default=None, help="seconds, > 0 (at most a week)"
+    )
+    solver.add_argument(
+        "--mip-gap", type=real(0.0, 1.0), default=None, help="relative gap to stop at, in [0, 1]"
+    )
+    solver.add_argument("--threads", type=integer(1, MAX_THREADS), default=None)
     solver.add_argument(
         "--splittable",
         action="store_true",
@@ -119,7 +131,7 @@ def add_method_arguments(parser: argparse.ArgumentParser) -> None:
     )
     solver.add_argument(
         "--relay-limit",
-        type=int,
+        type=integer(0, MAX_RELAYS),
         default=None,
         help="consider only solutions with at most this many relays",
     )
@@ -133,7 +145,7 @@ def _grid(args: argparse.Namespace) -> GridParameters:
             angle_step_deg=args.angle_step,
             square_step_m=args.square_step,
             segment_step_m=args.segment_step,
-            corridor_m=args.corridor if args.corridor and args.corridor > 0 else None,
+            corridor_m=args.corridor or None,
             yaw_count=args.yaws,
         )
     except ValueError as exc:
@@ -141,14 +153,7 @@ def _grid(args: argparse.Namespace) -> GridParameters:
 
 
 def _settings(args: argparse.Namespace) -> SolverSettings:
-    for name in ("time_limit", "mip_gap"):
-        value = getattr(args, name)
-        if value is not None and value < 0:
-            raise InputError(
-                "<argument>", f"--{name.replace('_', '-')}", f"must be >= 0, got {value}"
-            )
-    if args.threads is not None and args.threads < 1:
-        raise InputError("<argument>", "--threads", f"must be >= 1, got {args.threads}")
+    # the values were range-checked when the command line was parsed
     return SolverSettings(args.time_limit, args.mip_gap, args.threads, log=not args.quiet)
 
 
@@ -238,10 +243,6 @@ def method_options(args: argparse.Namespace, auto_seeds) -> dict[str, Any]:
         For an option the chosen method does not take, or a bad value.
     """
     _refuse_foreign(args)
-    if args.yaw_step < 0:
-        raise InputError("<argument>", "--yaw-step", f"must be >= 0, got {args.yaw_step}")
-    if args.budget is not None and args.budget < 0:
-        raise InputError("<argument>", "--budget", f"must be >= 0, got {args.budget}")
     if args.method == "milp":
         seeds = tuple(read_solution(path).configuration for path in args.seed)
         if not args.no_auto_seed:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from skyhaul_opt.cli.arguments import point
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.errors import InputError, NoSolutionError
 from skyhaul_opt.instance import read_instance
@@ -33,7 +34,8 @@ def register(commands: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--depot",
-        default="0,0",
+        type=point,
+        default=(0.0, 0.0),
         metavar="X,Y",
         help="ground point (m) where extra relays launch or land (default 0,0)",
     )
@@ -44,16 +46,6 @@ def register(commands: argparse._SubParsersAction) -> None:
         help="M2BM first pass: fast threshold search or the paper's algorithm",
     )
     parser.set_defaults(run=run)
-
-
-def _depot(text: str) -> tuple[float, float]:
-    try:
-        x, y = (float(v) for v in text.split(","))
-    except ValueError:
-        raise InputError(
-            "<argument>", "--depot", f'must be "X,Y" in metres, got {text!r}'
-        ) from None
-    return x, y
 
 
 def run(args: argparse.Namespace) -> int:
@@ -71,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
             f"{args.configurations[-1]}: the new configuration is not valid for"
             f" {instance.source}: {'; '.join(report.reasons)}"
         )
-    plan = plan_migration(instance, old, new, _depot(args.depot), args.matching)
+    plan = plan_migration(instance, old, new, args.depot, args.matching)
     write_plan(plan, args.output)
     relays = plan.moves.relay_moves
     moved = [m for m in relays if m.length > 1e-9]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from skyhaul_opt.cli.arguments import LAMBDA
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance import read_instance
@@ -23,9 +24,9 @@ def register(commands: argparse._SubParsersAction) -> None:
     parser.add_argument("solution", help="solution or configuration file (JSON)")
     parser.add_argument(
         "--target-lambda",
-        type=float,
+        type=LAMBDA,
         default=None,
-        help="target satisfaction (default: the solution's own target_lambda)",
+        help="target satisfaction in [0, 1] (default: the solution's own target_lambda)",
     )
     parser.set_defaults(run=run)
 
