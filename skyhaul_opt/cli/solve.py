@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 
+from skyhaul_opt.cli.arguments import LAMBDA
 from skyhaul_opt.cli.method_options import add_method_arguments, method_options
 from skyhaul_opt.configuration.files import write_solution
 from skyhaul_opt.errors import SkyhaulError
@@ -31,37 +32,61 @@ def register(commands: argparse._SubParsersAction) -> None:
     parser.add_argument("-o", "--output", help="write the solution file here (atomically)")
     parser.add_argument(
         "--target-lambda",
-        type=float,
+        type=LAMBDA,
         default=None,
-        help="satisfaction the configuration must reach (default: 1 when minimizing relays,"
-        " 0 for fixed-budget methods such as min-drone or --budget)",
+        help="satisfaction the configuration must reach, in [0, 1] (default: 1 when minimizing"
+        " relays, 0 for fixed-budget methods such as min-drone or --budget)",
     )
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     add_method_arguments(parser)
     parser.set_defaults(run=run)
 
 
-def _auto_seeds(instance, target_lambda):
-    """Configurations the MILP is seeded with: MinDrone's and the two-step heuristic's."""
+def _auto_seeds(instance, target_lambda, budget):
+    """Configurations the MILP is seeded with: MinDrone's and the two-step heuristic's.
+
+    With a relay budget the two-step seed is two-step's own budget solution (the most
+    ``lambda`` it reaches with at most ``budget`` relays), so that the MILP starts from what
+    the heuristic achieves under the same variant, never from an answer to another problem.
+    """
     from skyhaul_opt.heuristics.two_step import solve_two_step
 
     seeds = [solve_min_drone(instance).configuration]
     # without a heuristic configuration at this target the MILP decides alone
     with contextlib.suppress(SkyhaulError):
-        seeds.append(solve_two_step(instance, target_lambda).configuration)
+        seeds.append(solve_two_step(instance, target_lambda, budget=budget).configuration)
     return seeds
+
+
+def _grid_line(grid: dict) -> str:
+    """The MILP's discretization in a few words: the grid that "optimal" refers to."""
+    if grid.get("kind") == "square":
+        points = f"square {grid['square_step_m']:g} m"
+    else:
+        points = f"polar rings {grid['ring_step_m']:g} m x {grid['angle_step_deg']:g} deg"
+    extras = []
+    if grid.get("segment_step_m"):
+        extras.append(f"segment points every {grid['segment_step_m']:g} m")
+    corridor = grid.get("corridor_m")
+    extras.append(f"corridor {corridor:g} m" if corridor else "no corridor")
+    extras.append(f"{grid['yaw_count']} yaws per period")
+    return f"grid      {points}, " + ", ".join(extras) + ", plus the seeds' sites and yaws"
 
 
 def _milp_lines(statistics: dict) -> list[str]:
     status = statistics.get("status")
     if status == "optimal":
-        line = "optimal (proven)"
+        line = "optimal on its grid (proven)"
     elif status == "time_limit":
         gap = statistics.get("gap")
-        line = "time limit, not proven optimal" + (f", gap {gap:.1%}" if gap is not None else "")
+        line = "time limit, not proven optimal on its grid" + (
+            f", gap {gap:.1%}" if gap is not None else ""
+        )
     else:
         line = str(status)
     lines = [f"status    {line}"]
+    if statistics.get("grid"):
+        lines.append(_grid_line(statistics["grid"]))
     if statistics.get("bound") is not None:
         lines.append(f"bound     {statistics['bound']:g}")
     parts = [
@@ -83,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
     """Solve, print the summary, write the solution."""
     instance = read_instance(args.instance)
     target = 1.0 if args.target_lambda is None else args.target_lambda
-    options = method_options(args, lambda: _auto_seeds(instance, target))
+    options = method_options(args, lambda: _auto_seeds(instance, target, args.budget))
     solution, report = solve(
         instance, args.method, target_lambda=args.target_lambda, options=options
     )

@@ -44,7 +44,8 @@ def test_milp_prints_model_size_solver_progress_status_and_time_split(tmp_path):
     assert result.returncode == 0, result.stderr
     text = result.stdout
     assert "model:" in text and "yaw pairs" in text and "constraints" in text
-    assert "status    optimal (proven)" in text
+    assert "status    optimal on its grid (proven)" in text
+    assert "grid      polar rings 100 m" in text
     assert "bound     1" in text and "relays    1" in text
     assert "split     tables" in text and "handoff" in text
     assert "Solving report" in text  # the solver's own progress log
