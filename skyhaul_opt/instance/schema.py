@@ -12,6 +12,7 @@ from typing import Annotated, Any, Literal
 
 import pydantic
 
+from skyhaul_opt import limits
 from skyhaul_opt.capacity.profile_file import ProfileSpec
 from skyhaul_opt.validation import ID_PATTERN, show_value
 
@@ -80,13 +81,36 @@ PROFILE_REFERENCE_SCHEMA = {
 }
 
 
+_XY = limits.MAX_COORDINATE_M
+_DEG = limits.MAX_INSTANCE_ANGLE_DEG
+Coordinate = Annotated[float, pydantic.Field(ge=-_XY, le=_XY)]
+Angle = Annotated[float, pydantic.Field(ge=-_DEG, le=_DEG)]
+
+
+def _number_or_absent(**bounds: float) -> pydantic.WithJsonSchema:
+    """JSON Schema of an optional number that may be left out but never given as null."""
+    return pydantic.WithJsonSchema({"type": "number", **bounds})
+
+
+def _not_null(value: Any) -> Any:
+    """Refuse an explicit ``null``: a field is given as a number or left out."""
+    if value is None:
+        raise ValueError("must be a number, got null (leave the key out instead)")
+    return value
+
+
 class Origin(pydantic.BaseModel):
     """Geodetic position of the ground-station UAV's take-off point."""
 
     model_config = _STRICT
     lat: float = pydantic.Field(ge=-90, le=90, description="latitude, degrees (WGS84)")
     lon: float = pydantic.Field(ge=-180, le=180, description="longitude, degrees (WGS84)")
-    amsl_m: float = pydantic.Field(default=0.0, description="take-off altitude above sea level")
+    amsl_m: float = pydantic.Field(
+        default=0.0,
+        ge=limits.MIN_AMSL_M,
+        le=limits.MAX_AMSL_M,
+        description="take-off altitude above sea level, m",
+    )
 
 
 class GroundStationSpec(pydantic.BaseModel):
@@ -94,7 +118,7 @@ class GroundStationSpec(pydantic.BaseModel):
 
     model_config = _STRICT
     radios: RadioCount
-    offsets_deg: list[float] | None = pydantic.Field(
+    offsets_deg: list[Angle] | None = pydantic.Field(
         default=None,
         description="mounting offsets of the radios, degrees; default equally spaced",
     )
@@ -105,12 +129,15 @@ class RelaySpec(pydantic.BaseModel):
 
     model_config = _STRICT
     radios: int = pydantic.Field(ge=1, le=MAX_RADIOS, description="number of horizontal radios")
-    offsets_deg: list[float] | None = pydantic.Field(
+    offsets_deg: list[Angle] | None = pydantic.Field(
         default=None,
         description="mounting offsets of the radios, degrees; default equally spaced",
     )
     max_fleet: int | None = pydantic.Field(
-        default=None, ge=0, description="largest number of relays available; default unbounded"
+        default=None,
+        ge=0,
+        le=limits.MAX_FLEET,
+        description="largest number of relays available; default unbounded",
     )
 
 
@@ -119,13 +146,25 @@ class ApplicationSpec(pydantic.BaseModel):
 
     model_config = _STRICT
     id: str = pydantic.Field(pattern=ID_PATTERN, description="unique id: letters, digits, _ -")
-    x: float | None = pydantic.Field(default=None, description="metres east of the GS")
-    y: float | None = pydantic.Field(default=None, description="metres north of the GS")
-    r: float | None = pydantic.Field(default=None, gt=0, description="distance from the GS, m")
-    theta_deg: float | None = pydantic.Field(
-        default=None, description="bearing from the GS, degrees counter-clockwise from east"
+    x: Annotated[Coordinate | None, _number_or_absent(minimum=-_XY, maximum=_XY)] = pydantic.Field(
+        default=None, description="metres east of the GS"
     )
-    demand_mbps: float = pydantic.Field(gt=0, description="traffic of each session, Mbps")
+    y: Annotated[Coordinate | None, _number_or_absent(minimum=-_XY, maximum=_XY)] = pydantic.Field(
+        default=None, description="metres north of the GS"
+    )
+    r: Annotated[float | None, _number_or_absent(exclusiveMinimum=0, maximum=_XY)] = pydantic.Field(
+        default=None, gt=0, le=_XY, description="distance from the GS, m"
+    )
+    theta_deg: Annotated[Angle | None, _number_or_absent(minimum=-_DEG, maximum=_DEG)] = (
+        pydantic.Field(
+            default=None, description="bearing from the GS, degrees counter-clockwise from east"
+        )
+    )
+    demand_mbps: float = pydantic.Field(
+        gt=0, le=limits.MAX_DEMAND_MBPS, description="traffic of each session, Mbps"
+    )
+
+    _no_null = pydantic.field_validator("x", "y", "r", "theta_deg", mode="before")(_not_null)
     direction: Literal["upstream", "downstream", "both"] = pydantic.Field(
         default="upstream",
         description="upstream (app to GS), downstream, or both (two separate sessions)",
@@ -146,13 +185,23 @@ class AltitudeSpec(pydantic.BaseModel):
     """Altitudes in metres above the GS take-off point."""
 
     model_config = _STRICT
-    operating_m: float = pydantic.Field(default=60.0, gt=0, description="operating altitude")
-    layer_spacing_m: float = pydantic.Field(
-        default=10.0, gt=0, description="vertical spacing of migration layers"
+    operating_m: float = pydantic.Field(
+        default=60.0, gt=0, le=limits.MAX_ALTITUDE_M, description="operating altitude"
     )
-    floor_m: float = pydantic.Field(default=20.0, ge=0, description="lowest allowed altitude")
+    layer_spacing_m: float = pydantic.Field(
+        default=10.0,
+        gt=0,
+        le=limits.MAX_ALTITUDE_M,
+        description="vertical spacing of migration layers",
+    )
+    floor_m: float = pydantic.Field(
+        default=20.0, ge=0, le=limits.MAX_ALTITUDE_M, description="lowest allowed altitude"
+    )
     ceiling_m: float = pydantic.Field(
-        default=120.0, gt=0, description="highest allowed altitude (EASA/FAA: 120 m)"
+        default=120.0,
+        gt=0,
+        le=limits.MAX_ALTITUDE_M,
+        description="highest allowed altitude (EASA/FAA: 120 m)",
     )
 
 
@@ -160,10 +209,15 @@ class FlightSpec(pydantic.BaseModel):
     """Flight parameters used by migration plans."""
 
     model_config = _STRICT
-    horizontal_speed_mps: float = pydantic.Field(default=5.0, gt=0)
-    climb_rate_mps: float = pydantic.Field(default=2.0, gt=0)
+    horizontal_speed_mps: float = pydantic.Field(
+        default=5.0, gt=0, le=limits.MAX_HORIZONTAL_SPEED_MPS
+    )
+    climb_rate_mps: float = pydantic.Field(default=2.0, gt=0, le=limits.MAX_CLIMB_RATE_MPS)
     safety_distance_m: float = pydantic.Field(
-        default=10.0, gt=0, description="minimum separation between UAVs"
+        default=10.0,
+        gt=0,
+        le=limits.MAX_SAFETY_DISTANCE_M,
+        description="minimum separation between UAVs",
     )
 
 
@@ -180,8 +234,12 @@ class InstanceFile(pydantic.BaseModel):
     schema_ref: str | None = pydantic.Field(
         default=None, alias="$schema", description="optional JSON Schema reference"
     )
-    name: str = pydantic.Field(min_length=1)
-    description: str = ""
+    name: str = pydantic.Field(
+        min_length=1,
+        max_length=limits.MAX_NAME_LENGTH,
+        description="the instance's name (not only spaces)",
+    )
+    description: str = pydantic.Field(default="", max_length=limits.MAX_DESCRIPTION_LENGTH)
     origin: Origin | None = None
     radio_profile: Annotated[Any, pydantic.WithJsonSchema(PROFILE_REFERENCE_SCHEMA)]
     ground_station: GroundStationSpec
@@ -189,6 +247,13 @@ class InstanceFile(pydantic.BaseModel):
     applications: list[ApplicationSpec] = pydantic.Field(min_length=1)
     altitude: AltitudeSpec = pydantic.Field(default_factory=AltitudeSpec)
     flight: FlightSpec = pydantic.Field(default_factory=FlightSpec)
+
+    @pydantic.field_validator("name")
+    @classmethod
+    def _visible_name(cls, name: str) -> str:
+        if not name.strip():
+            raise ValueError("must contain a character other than spaces")
+        return name
 
 
 def instance_json_schema() -> dict[str, Any]:

@@ -54,6 +54,17 @@ EXPECTED: dict[str, tuple[str, str]] = {
     "unknown-direction.json": ("applications[0].direction", 'got "sideways"'),
     "negative-safety-distance.json": ("flight.safety_distance_m", "must be > 0"),
     "latitude-out-of-range.json": ("origin.lat", "must be <= 90"),
+    # sane ranges (skyhaul_opt/limits.py, docs/formats.md)
+    "application-x-null.json": ("applications[0].x", "must be a number, got null"),
+    "name-of-spaces.json": ("name", "must contain a character other than spaces"),
+    "bearing-1e308.json": ("applications[0].theta_deg", "must be <= 360, got 1e+308"),
+    "distance-beyond-100-km.json": ("applications[0].r", "must be <= 100000, got 300000"),
+    "offset-1e308.json": ("ground_station.offsets_deg[1]", "must be <= 360"),
+    "ceiling-1e308.json": ("altitude.ceiling_m", "must be <= 1000"),
+    "demand-1e308.json": ("applications[1].demand_mbps", "must be <= 100000"),
+    "speed-of-sound.json": ("flight.horizontal_speed_mps", "must be <= 100, got 343"),
+    "take-off-above-everest.json": ("origin.amsl_m", "must be <= 9000"),
+    "huge-max-fleet.json": ("relays.max_fleet", "must be <= 10000"),
     "application-id-with-space.json": (
         "applications[0].id",
         'may only use letters, digits, _ and -, got "APP 1"',
