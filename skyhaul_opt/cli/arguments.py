@@ -13,6 +13,7 @@ import argparse
 import math
 from collections.abc import Callable
 
+from skyhaul_opt import limits
 from skyhaul_opt.validation import show_number
 
 # Integers longer than this are refused before int() parses them (int() of a huge string is
@@ -111,7 +112,7 @@ def integer(minimum: int | None = None, maximum: int | None = None) -> Callable[
 SEED = integer(0, 2**32 - 1)  # numpy's SeedSequence takes any non-negative int; 32 bits suffice
 SECONDS = real(above=0.0, maximum=7 * 24 * 3600.0)
 LAMBDA = real(0.0, 1.0)
-MAX_LENGTH_M = 100_000.0  # lengths and local coordinates: 100 km, as in instance files
+MAX_LENGTH_M = limits.MAX_COORDINATE_M  # lengths and local coordinates, as in instance files
 
 
 def point(text: str) -> tuple[float, float]:

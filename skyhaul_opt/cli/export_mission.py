@@ -7,6 +7,7 @@ import datetime as dt
 import math
 import sys
 
+from skyhaul_opt import limits
 from skyhaul_opt.cli.arguments import MAX_LENGTH_M, real
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance import read_instance
@@ -14,10 +15,7 @@ from skyhaul_opt.migration import read_plan
 from skyhaul_opt.missions import Home, MissionOptions, export_missions, parse_utc, write_export
 from skyhaul_opt.missions.build import MIN_MARGIN_S
 
-# Ranges of the options (docs/formats.md); AMSL spans the Dead Sea shore to the highest airfields.
-MAX_MARGIN_S = 3600.0
-MIN_AMSL_M = -500.0
-MAX_AMSL_M = 9000.0
+MAX_MARGIN_S = 3600.0  # an hour of slack per phase is already far more than any autopilot needs
 
 
 def register(commands: argparse._SubParsersAction) -> None:
@@ -77,11 +75,11 @@ def _home(text: str) -> tuple[str, Home]:
         )
     if not (-90 <= lat <= 90 and -180 <= lon <= 180):
         raise InputError("<argument>", "--home", f"latitude/longitude out of range in {text!r}")
-    if not MIN_AMSL_M <= amsl <= MAX_AMSL_M:
+    if not limits.MIN_AMSL_M <= amsl <= limits.MAX_AMSL_M:
         raise InputError(
             "<argument>",
             "--home",
-            f"AMSL must lie in [{MIN_AMSL_M:g}, {MAX_AMSL_M:g}] m in {text!r}",
+            f"AMSL must lie in [{limits.MIN_AMSL_M:g}, {limits.MAX_AMSL_M:g}] m in {text!r}",
         )
     return vehicle, Home(lat, lon, amsl)
 

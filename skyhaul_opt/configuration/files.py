@@ -27,6 +27,7 @@ from typing import Annotated, Any, Literal
 
 import pydantic
 
+from skyhaul_opt import limits
 from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare, Solution
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
@@ -42,9 +43,9 @@ class PoseSpec(pydantic.BaseModel):
 
     model_config = _STRICT
     id: str = pydantic.Field(pattern=ID_PATTERN)
-    x: float
-    y: float
-    yaw_deg: float = 0.0
+    x: float = pydantic.Field(ge=-limits.MAX_COORDINATE_M, le=limits.MAX_COORDINATE_M)
+    y: float = pydantic.Field(ge=-limits.MAX_COORDINATE_M, le=limits.MAX_COORDINATE_M)
+    yaw_deg: float = pydantic.Field(default=0.0, ge=-limits.MAX_YAW_DEG, le=limits.MAX_YAW_DEG)
 
 
 class FlowPathSpec(pydantic.BaseModel):

@@ -6,11 +6,12 @@ import itertools
 import math
 import os
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
 import pydantic
 
+from skyhaul_opt import limits
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
 from skyhaul_opt.migration.plan import MigrationPlan
@@ -21,12 +22,18 @@ _TIME_TOLERANCE = 1e-6  # s
 _POSITION_TOLERANCE = 1e-6  # m
 
 
+Coordinate = Annotated[
+    float, pydantic.Field(ge=-limits.MAX_COORDINATE_M, le=limits.MAX_COORDINATE_M)
+]
+Yaw = Annotated[float, pydantic.Field(ge=-limits.MAX_YAW_DEG, le=limits.MAX_YAW_DEG)]
+
+
 class EndSpec(pydantic.BaseModel):
     """Where a vehicle starts or ends (metres; on the ground at a depot slot or airborne)."""
 
     model_config = _STRICT
-    x: float
-    y: float
+    x: Coordinate
+    y: Coordinate
     on_ground: bool = False
 
 
@@ -40,11 +47,11 @@ class VehicleSpec(pydantic.BaseModel):
     to_id: str | None = None
     start: EndSpec
     end: EndSpec
-    layer: int
-    layer_altitude_m: float
-    yaw_start_deg: float
-    yaw_end_deg: float
-    distance_m: float = pydantic.Field(ge=0)
+    layer: int = pydantic.Field(ge=-limits.MAX_LAYER_INDEX, le=limits.MAX_LAYER_INDEX)
+    layer_altitude_m: float = pydantic.Field(ge=0, le=limits.MAX_ALTITUDE_M)
+    yaw_start_deg: Yaw
+    yaw_end_deg: Yaw
+    distance_m: float = pydantic.Field(ge=0, le=4 * limits.MAX_COORDINATE_M)
     trajectory: list[list[float]] = pydantic.Field(min_length=1)
 
     @pydantic.field_validator("trajectory")
@@ -62,6 +69,16 @@ class VehicleSpec(pydantic.BaseModel):
                 raise ValueError(f"row {k}: time {row[0]} s is before the start (t = 0)")
             if row[3] < 0:
                 raise ValueError(f"row {k}: altitude {row[3]} m is below the ground")
+            if row[0] > limits.MAX_PLAN_TIME_S:
+                raise ValueError(f"row {k}: time {row[0]:g} s is more than a day")
+            if max(abs(row[1]), abs(row[2])) > limits.MAX_COORDINATE_M:
+                raise ValueError(
+                    f"row {k}: position beyond {limits.MAX_COORDINATE_M:g} m of the GS"
+                )
+            if row[3] > limits.MAX_ALTITUDE_M:
+                raise ValueError(
+                    f"row {k}: altitude {row[3]:g} m is above {limits.MAX_ALTITUDE_M:g} m"
+                )
         return rows
 
 
@@ -70,8 +87,8 @@ class PhaseSpec(pydantic.BaseModel):
 
     model_config = _STRICT
     name: str
-    start_s: float = pydantic.Field(ge=0)
-    end_s: float = pydantic.Field(ge=0)
+    start_s: float = pydantic.Field(ge=0, le=limits.MAX_PLAN_TIME_S)
+    end_s: float = pydantic.Field(ge=0, le=limits.MAX_PLAN_TIME_S)
 
     @pydantic.model_validator(mode="after")
     def _ordered(self) -> PhaseSpec:
@@ -89,12 +106,12 @@ class PlanFile(pydantic.BaseModel):
     format: Literal["skyhaul-migration"]
     version: Literal[1]
     instance: str
-    operating_altitude_m: float
+    operating_altitude_m: float = pydantic.Field(gt=0, le=limits.MAX_ALTITUDE_M)
     parameters: dict[str, Any] = pydantic.Field(default_factory=dict)
     matching: dict[str, Any]
     colouring: dict[str, Any]
     phases: list[PhaseSpec] = pydantic.Field(min_length=4, max_length=4)
-    makespan_s: float = pydantic.Field(ge=0)
+    makespan_s: float = pydantic.Field(ge=0, le=limits.MAX_PLAN_TIME_S)
     safety: dict[str, Any]
     vehicles: list[VehicleSpec] = pydantic.Field(min_length=1)
 

@@ -117,6 +117,9 @@ def test_a_bare_configuration_is_a_valid_file():
         ),
         (lambda c: c["applications"][0].update(yaw_deg="north"), "must be a number"),
         (lambda c: c["routes"].update(APP1=["APP1"]), "routes.APP1"),
+        (lambda c: c["applications"][0].update(yaw_deg=1e308), "yaw_deg: must be <= 3600"),
+        (lambda c: c["ground_station"].update(x=-1e308), "x: must be >= -100000"),
+        (lambda c: c["applications"][0].update(y=2e5), "y: must be <= 100000"),
     ],
 )
 def test_malformed_configurations_name_the_field(mutate, message):

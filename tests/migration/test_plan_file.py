@@ -50,6 +50,12 @@ REJECTED = {
     "duplicate-vehicle-id": "vehicles[2].id",
     "too-few-phases": "phases",
     "end-disagrees-with-trajectory": "vehicles[2]",
+    # sane ranges (skyhaul_opt/limits.py)
+    "trajectory-time-1e308": "vehicles[0].trajectory",
+    "layer-altitude-1e308": "vehicles[0].layer_altitude_m",
+    "yaw-1e308": "vehicles[1].yaw_end_deg",
+    "start-beyond-100-km": "vehicles[0].start.x",
+    "makespan-of-a-year": "makespan_s",
 }
 
 
