@@ -12,6 +12,12 @@ matrix model are built from the same data:
 - **radios**: the time-sharing groups ``(node, yaw, radio)``;
 - **arcs**: per session, the directed links it may use.
 
+Edges (:mod:`skyhaul_opt.margins`): a combo that puts a neighbour within the sector margin of a
+sector boundary of either end, or whose raw capacity is within the capacity margin of the
+threshold, is not offered, so that the MILP cannot return a configuration on an edge (the
+serving radio is the shared rule of :func:`~skyhaul_opt.geometry.serving_radio`). Heuristic
+seeds keep the margins, so their combos stay.
+
 Reductions, all exact for the model: combos whose capacity cannot carry the smallest demand
 that could use the link at the target ``lambda``; links left with no combo; arcs that lie on
 no source-sink path of their session; sites with fewer than two links (a relay on a path needs
@@ -29,8 +35,9 @@ from skyhaul_opt.formulations.arcs import session_arcs
 from skyhaul_opt.formulations.grid import Discretization
 from skyhaul_opt.formulations.kinds import APP, GS, SITE
 from skyhaul_opt.formulations.yaw_dominance import drop_dominated_yaws
-from skyhaul_opt.geometry import serving_radio
+from skyhaul_opt.geometry import sector_clearance, serving_radio
 from skyhaul_opt.instance.model import Instance, RadioLayout
+from skyhaul_opt.margins import capacity_clear, sector_clear
 
 
 @dataclass
@@ -162,7 +169,7 @@ def _yaw_sets(instance: Instance, grid: Discretization, kind: np.ndarray, site_o
 
 
 def _end_terms(instance, kind, positions, links, yaw_node, yaw_value, end):
-    """Per (link, yaw at this end): the yaw variable, radio and off-boresight angle."""
+    """Per (link, yaw at this end): yaw variable, radio, off-boresight angle, sector margin kept."""
     this, other = links[:, end], links[:, 1 - end]
     bearing = np.arctan2(
         positions[other, 1] - positions[this, 1], positions[other, 0] - positions[this, 0]
@@ -181,21 +188,23 @@ def _end_terms(instance, kind, positions, links, yaw_node, yaw_value, end):
         yaw_var = np.where(has_yaw, order[slot], -1)
     radio = np.full(len(link_index), -1)
     alpha = np.zeros(len(link_index))
+    clear = np.ones(len(link_index), dtype=bool)
     for node_kind in (GS, SITE):
         layout = _layout(instance, node_kind)
         if layout is None or layout.unlimited:
             continue
         mask = has_yaw & (kind[this[link_index]] == node_kind)
-        r, a = serving_radio(
-            bearing[link_index[mask]], yaw_value[yaw_var[mask]], layout.offsets_array
-        )
+        args = (bearing[link_index[mask]], yaw_value[yaw_var[mask]], layout.offsets_array)
+        r, a = serving_radio(*args)
         radio[mask], alpha[mask] = r, a
-    return link_index, yaw_var, radio, alpha
+        clear[mask] = sector_clear(sector_clearance(*args))
+    return link_index, yaw_var, radio, alpha, clear
 
 
 def _combos(instance, links, length, ends_i, ends_j):
-    li, yi, ri, ai = ends_i
-    lj, yj, rj, aj = ends_j
+    """Every yaw pair of every link; capacity 0 where the combo is on an edge."""
+    li, yi, ri, ai, ci = ends_i
+    lj, yj, rj, aj, cj = ends_j
     count_i = np.bincount(li, minlength=len(links))
     count_j = np.bincount(lj, minlength=len(links))
     start_i = np.cumsum(count_i) - count_i
@@ -205,7 +214,10 @@ def _combos(instance, links, length, ends_i, ends_j):
     offset = np.arange(len(link)) - np.repeat(np.cumsum(pairs) - pairs, pairs)
     a = start_i[link] + offset // count_j[link]
     b = start_j[link] + offset % count_j[link]
-    capacity = instance.profile.capacity(length[link], ai[a], aj[b])
+    profile = instance.profile
+    raw = profile.raw(length[link], np.degrees(ai[a]), np.degrees(aj[b]))
+    clear = ci[a] & cj[b] & capacity_clear(profile, raw)
+    capacity = np.where(clear, profile.clip(raw), 0.0)
     return link, yi[a], yj[b], ri[a], rj[b], capacity
 
 

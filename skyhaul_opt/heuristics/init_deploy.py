@@ -80,7 +80,7 @@ class FirstHops:
             return np.where(capacity > 0, self.load / np.where(capacity > 0, capacity, 1), np.inf)
 
 
-def relax(hops: FirstHops, shortest: float) -> np.ndarray | None:
+def relax(hops: FirstHops, shortest: float, margin: float = 0.0) -> np.ndarray | None:
     """Solve the convex relaxation exactly by the multiplier search.
 
     Parameters
@@ -89,6 +89,11 @@ def relax(hops: FirstHops, shortest: float) -> np.ndarray | None:
         The sector's first hops.
     shortest
         ``h_min``, the shortest hop considered (e.g. the safety distance).
+    margin
+        Capacity (Mbps) every first hop keeps above ``max(T_k, threshold)`` when it is as long
+        as it may be; 0 gives the program exactly (the cvxpy reference's), the sector planner
+        passes :data:`skyhaul_opt.margins.CAPACITY_MARGIN_MBPS` so that no first hop ends on
+        the threshold edge.
 
     Returns
     -------
@@ -97,8 +102,9 @@ def relax(hops: FirstHops, shortest: float) -> np.ndarray | None:
         GS radio.
     """
     a, b, d = hops.coefficients()
-    # a first hop must carry its load on its own: no longer than where Cap_k(h) = T_k
-    need = np.maximum(hops.load, hops.profile.threshold)
+    # a first hop must carry its load on its own: no longer than where Cap_k(h) = T_k (with the
+    # margin on top)
+    need = np.maximum(hops.load, hops.profile.threshold) + margin
     with np.errstate(invalid="ignore"):
         disc = b * b - 4 * a * (d - need)
         reach = np.where(disc >= 0, (-b - np.sqrt(np.maximum(disc, 0))) / (2 * a), -np.inf)

@@ -5,6 +5,10 @@ relaxation (:mod:`.init_deploy`) gives continuous hop lengths, which are rounded
 hops and repaired (a hop added to the session on the fullest radio or with too long a hop)
 until the sector carries every session; hops are then taken away again while it still does.
 
+Margins (:mod:`skyhaul_opt.margins`): every hop is at most ``safe_range`` of its load (the
+capacity margin above the load and the threshold), and a sector's GS radio is planned to at most
+``1 - UTILIZATION_MARGIN`` of its time, so that no plan sits exactly on a capacity edge.
+
 References
 ----------
 R. K. Sheshadri et al., "SkyHaul", section "SkyHaul Design", radial optimization.
@@ -21,6 +25,10 @@ from skyhaul_opt.geometry import wrap_angle
 from skyhaul_opt.heuristics.init_deploy import FirstHops, relax
 from skyhaul_opt.heuristics.zigzag import first_hop_bearing, hop_length
 from skyhaul_opt.instance.model import Application, Instance
+from skyhaul_opt.margins import CAPACITY_MARGIN_MBPS as CAPACITY
+from skyhaul_opt.margins import UTILIZATION_MARGIN, safe_range
+
+FULL = 1.0 - UTILIZATION_MARGIN  # the most of its time a sector's GS radio is planned to use
 
 
 @dataclass(frozen=True)
@@ -53,7 +61,7 @@ class SectorPlanner:
         self.delta = delta
         profile = instance.profile
         self.loads = np.array([target * instance.app_load(a.id) for a in apps])
-        self.reach = np.asarray(profile.max_range(self.loads), dtype=float)
+        self.reach = np.asarray(safe_range(profile, self.loads), dtype=float)
 
     def side(self, app: Application) -> int:
         """Bend the first segment towards the boresight (smaller GS angle)."""
@@ -74,11 +82,16 @@ class SectorPlanner:
         return length, alpha
 
     def shares(self, plans: list[ChainPlan]) -> np.ndarray:
-        """GS radio time each chain's first hop needs (inf where it has no link)."""
+        """GS radio time each chain's first hop needs (inf where it has no link).
+
+        A first hop without the capacity margin above the threshold counts as no link.
+        """
         out = np.empty(len(plans))
+        profile = self.instance.profile
         for k, (app, plan) in enumerate(zip(self.apps, plans, strict=True)):
             length, alpha = self.first_hop(app, plan)
-            capacity = float(self.instance.profile.capacity(length, alpha, 0.0))
+            raw = float(profile.raw(length, math.degrees(alpha), 0.0))
+            capacity = float(profile.clip(raw)) if raw >= profile.threshold + CAPACITY else 0.0
             out[k] = self.loads[k] / capacity if capacity > 0 else math.inf
         return out
 
@@ -108,9 +121,10 @@ class SectorPlanner:
                     for a, p in zip(self.apps, plans, strict=True)
                 ]
             )
-            h = relax(
-                FirstHops(weight, self.loads, alphas, longest, self.instance.profile), shortest
-            )
+            # loads scaled up so that the relaxed shares of the true loads sum to at most FULL
+            loads = self.loads / FULL
+            hops = FirstHops(weight, loads, alphas, longest, self.instance.profile)
+            h = relax(hops, shortest, CAPACITY)
             if h is None:
                 return None
         plans = [
@@ -121,7 +135,7 @@ class SectorPlanner:
         for _ in range(sum(limit)):
             short = [k for k, p in enumerate(plans) if not self.interior_ok(k, p)]
             shares = self.shares(plans)
-            if not short and shares.sum() <= 1.0 + 1e-12:
+            if not short and shares.sum() <= FULL:
                 return self._fewer_hops(plans)
             k = short[0] if short else int(np.argmax(shares))
             if plans[k].hops >= limit[k]:
@@ -141,7 +155,7 @@ class SectorPlanner:
             while plans[k].hops > 1:
                 fewer = ChainPlan(plans[k].hops - 1, plans[k].side)
                 trial = [*plans[:k], fewer, *plans[k + 1 :]]
-                if not self.interior_ok(k, fewer) or self.shares(trial).sum() > 1.0 + 1e-12:
+                if not self.interior_ok(k, fewer) or self.shares(trial).sum() > FULL:
                     break
                 plans[k] = fewer
         return plans

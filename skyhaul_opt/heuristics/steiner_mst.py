@@ -13,6 +13,12 @@ the paper, both needed for a configuration the verifier accepts: application UAV
 (DESIGN §3), so where the tree passes through an application a relay is placed beside it, and
 a link left without capacity by its angles is split by a relay at its midpoint until every link
 exists. ``statistics["mst_relays"]`` is the paper's count: relays on the tree's edges only.
+
+Edges: the default maximum hop is :func:`~skyhaul_opt.margins.safe_range` of the threshold
+(the aligned range with the capacity margin), so that no long edge is split into links exactly
+at the threshold; and a hub relay that would fall within the safety distance of the GS or of
+another UAV (an application close to the GS, say) is turned around its application until it
+is clear of every UAV placed so far.
 """
 
 from __future__ import annotations
@@ -29,10 +35,53 @@ from skyhaul_opt.heuristics.orient_all import orient_configuration
 from skyhaul_opt.heuristics.spacing import make_room
 from skyhaul_opt.heuristics.zigzag import chain_points, half_turn, hops_for_length
 from skyhaul_opt.instance.model import GS_ID, Instance
+from skyhaul_opt.margins import safe_range
 from skyhaul_opt.verifier import verify
 
 MAX_SPLITS = 12
 HUB_GAP = 1.5  # hub relays sit this many safety distances from their application
+HUB_CLEAR = 1.05  # ... and at least this many from every other UAV placed before them
+HUB_TURN_DEG = 15.0  # the hub turns around its application in steps of this
+
+
+def hub_point(
+    point: np.ndarray, toward: np.ndarray, placed: np.ndarray, safety: float
+) -> np.ndarray:
+    """Where a hub relay goes: ``HUB_GAP`` safety distances from its application.
+
+    It sits towards the application's parent unless that is within ``HUB_CLEAR`` safety
+    distances of a UAV already placed (the GS, when the application is close to it); then it
+    turns around the application, alternately to either side, until it is clear.
+
+    Parameters
+    ----------
+    point
+        The application's position.
+    toward
+        The parent's position (the preferred direction).
+    placed
+        Positions already taken (the GS, the applications, earlier relays), shape ``(n, 2)``.
+    safety
+        The safety distance (m).
+
+    Returns
+    -------
+    numpy.ndarray
+        The hub position (the preferred one if no turn clears every UAV).
+    """
+    point = np.asarray(point, dtype=float)
+    heading = math.atan2(toward[1] - point[1], toward[0] - point[0])
+    steps = int(180.0 // HUB_TURN_DEG)
+    turns = [0.0] + [sign * k * HUB_TURN_DEG for k in range(1, steps + 1) for sign in (1, -1)]
+    first = None
+    for turn in turns:
+        angle = heading + math.radians(turn)
+        hub = point + HUB_GAP * safety * np.array([math.cos(angle), math.sin(angle)])
+        first = hub if first is None else first
+        gaps = np.hypot(*(placed - hub).T)
+        if not len(gaps) or gaps.min() >= HUB_CLEAR * safety:
+            return hub
+    return first
 
 
 def spanning_tree(points: np.ndarray) -> np.ndarray:
@@ -64,7 +113,8 @@ def solve_steiner_mst(instance: Instance, max_hop_m: float | None = None) -> Sol
     instance
         The instance.
     max_hop_m
-        Longest link; default the aligned range at the connectivity threshold.
+        Longest link; default the aligned range at the connectivity threshold plus the
+        capacity margin (:func:`~skyhaul_opt.margins.safe_range`).
 
     Raises
     ------
@@ -72,7 +122,7 @@ def solve_steiner_mst(instance: Instance, max_hop_m: float | None = None) -> Sol
         When no valid configuration results (a link that no split makes exist).
     """
     profile = instance.profile
-    max_hop = float(profile.max_range(profile.threshold)) if max_hop_m is None else max_hop_m
+    max_hop = float(safe_range(profile, profile.threshold)) if max_hop_m is None else max_hop_m
     if not max_hop > 0:
         raise NoSolutionError(f"{instance.source}: steiner-mst: the maximum hop must be > 0")
     delta = half_turn(instance.relay_radios)
@@ -101,9 +151,8 @@ def solve_steiner_mst(instance: Instance, max_hop_m: float | None = None) -> Sol
     anchor_point = {0: points[0]}
     for node in range(1, len(points)):
         if node in has_children:
-            toward = points[parent[node]] - points[node]
-            offset = toward / max(float(np.hypot(*toward)), 1e-9) * HUB_GAP * safety
-            anchor_point[node] = points[node] + offset
+            placed = np.vstack([points, np.array([r[1:] for r in relays]).reshape(-1, 2)])
+            anchor_point[node] = hub_point(points[node], points[parent[node]], placed, safety)
             anchor[node] = new_relay(anchor_point[node])
         else:
             anchor_point[node] = points[node]

@@ -7,6 +7,12 @@ worst load ``max_m sum_b T_b / C_b`` is convex where every link exists: that sub
 found in closed form and the convex function minimized by golden-section search, on all
 intervals at once, skipping intervals whose upper bound cannot beat the best value seen.
 Profiles with ``b > 0`` fall back to dense sampling with a local refinement.
+
+The exact maximum often sits *at* a breakpoint where a neighbour crosses a sector boundary,
+or at a yaw where a link just reaches the threshold: edges where the verdict flips under any
+perturbation. The search therefore runs on each interval shrunk by
+:data:`~skyhaul_opt.margins.SECTOR_MARGIN_RAD` at its sector-boundary ends, and on link domains
+where every link keeps :data:`~skyhaul_opt.margins.CAPACITY_MARGIN_MBPS` above the threshold.
 """
 
 from __future__ import annotations
@@ -18,6 +24,7 @@ import numpy as np
 
 from skyhaul_opt.geometry import sector_boundaries
 from skyhaul_opt.heuristics.neighbourhood import Neighbourhood
+from skyhaul_opt.margins import CAPACITY_MARGIN_MBPS, SECTOR_MARGIN_RAD
 
 _DEG = 180.0 / math.pi
 YAW_ATOL = 1e-9
@@ -26,9 +33,16 @@ _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
 
 def candidate_yaws(hood: Neighbourhood, period: float) -> np.ndarray:
-    """Yaws among which the best lies: interval optima and link-domain ends (unsorted)."""
+    """Yaws among which the best lies: interval optima and link-domain ends (unsorted).
+
+    Every candidate keeps the sector margin from every sector-boundary crossing: intervals
+    are shrunk by it at such ends (and dropped when nothing is left).
+    """
     points = breakpoints(hood, period)
+    crossings = sector_crossings(hood, period)
     low, high = points[:-1], points[1:]
+    low = low + SECTOR_MARGIN_RAD * _near(low, crossings, period)
+    high = high - SECTOR_MARGIN_RAD * _near(high, crossings, period)
     keep = high > low
     low, high = low[keep], high[keep]
     if hood.profile.b > 0:
@@ -42,6 +56,20 @@ def breakpoints(hood: Neighbourhood, period: float) -> np.ndarray:
     angles = np.concatenate([sector_boundaries(offsets), offsets])
     points = np.mod(hood.bearings[:, None] - angles[None, :], period).ravel()
     return np.unique(np.concatenate([[0.0, period], points]))
+
+
+def sector_crossings(hood: Neighbourhood, period: float) -> np.ndarray:
+    """Yaws in ``[0, period)`` where a neighbour sits exactly on a sector boundary."""
+    boundaries = sector_boundaries(hood.layout.offsets_array)
+    return np.mod(hood.bearings[:, None] - boundaries[None, :], period).ravel()
+
+
+def _near(yaws: np.ndarray, crossings: np.ndarray, period: float) -> np.ndarray:
+    """Whether each yaw is (to rounding) one of the crossings, circularly modulo ``period``."""
+    if not len(crossings) or not len(yaws):
+        return np.zeros(len(yaws), dtype=bool)
+    gap = np.abs(np.remainder(yaws[:, None] - crossings[None, :] + period / 2, period) - period / 2)
+    return (gap <= 1e-12).any(axis=1)
 
 
 @dataclass(frozen=True)
@@ -150,7 +178,7 @@ def _convex_candidates(hood: Neighbourhood, low: np.ndarray, high: np.ndarray) -
 def _link_domain(
     hood: Neighbourhood, low: np.ndarray, high: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Sub-interval of each ``[low, high]`` where every link is above the threshold.
+    """Sub-interval of each ``[low, high]`` where every link keeps the margin above the threshold.
 
     With the radio and the sign of ``alpha`` fixed on an interval, ``u = |alpha|`` (degrees)
     is linear in the yaw and the capacity is ``K + b u^2 + s u`` with ``s = c D + e``; the
@@ -162,7 +190,8 @@ def _link_domain(
     far = np.abs(hood.far_alpha) * _DEG
     dist = hood.distances
     constant = p.f + (p.d + p.a * dist) * dist + p.b * far * far + (p.c * dist + p.e) * far
-    u_low, u_high = _quadratic_superlevel(p.b, p.c * dist + p.e, constant - p.threshold)
+    floor = p.threshold + CAPACITY_MARGIN_MBPS  # domain ends keep the margin, not the edge
+    u_low, u_high = _quadratic_superlevel(p.b, p.c * dist + p.e, constant - floor)
     sign = np.where(alpha_mid >= 0, 1.0, -1.0)
     # alpha(y) = alpha_mid - (y - middle), so y = middle + alpha_mid - sign * u / DEG
     anchor = middle[:, None] + alpha_mid

@@ -19,7 +19,10 @@ class Tolerances:
         The path fractions of a split session must sum to 1 within this.
     position_m
         Application UAVs must sit within this distance (m) of their instance positions, and
-        the GS within it of the origin.
+        the GS within it of the origin. 1e-5 m: ten times the 1e-6 m position perturbations
+        that reported configurations must withstand (docs/design-notes.md, "Decisions at the
+        edges"), so that a GS moved by 1e-6 m is still at the origin rather than on the edge
+        of this tolerance.
     saturation_abs
         In progressive filling, a radio is saturated when its slack is below this.
     """
@@ -27,7 +30,7 @@ class Tolerances:
     lambda_abs: float = 1e-6
     utilization_abs: float = 1e-6
     fraction_abs: float = 1e-9
-    position_m: float = 1e-6
+    position_m: float = 1e-5
     saturation_abs: float = 1e-9
 
 

@@ -21,6 +21,7 @@ from skyhaul_opt.formulations.yaw_dominance import dominated_yaws
 from skyhaul_opt.geometry import serving_radio
 from skyhaul_opt.instance import instance_from_document
 from skyhaul_opt.instance.model import RadioLayout
+from skyhaul_opt.margins import CAPACITY_MARGIN_MBPS, SECTOR_MARGIN_RAD
 
 COARSE = GridParameters(
     ring_step_m=70.0, angle_step_deg=30.0, segment_step_m=70.0, corridor_m=90.0, yaw_count=3
@@ -123,6 +124,23 @@ def _capacity(profile, dist, alpha_u, alpha_v):
     raw = p.f + p.d * dist + p.a * dist * dist
     raw = raw + p.b * (u * u + v * v) + (p.c * dist + p.e) * (u + v)
     return np.where(raw >= p.threshold, np.minimum(raw, p.cap), 0.0)
+
+
+def _clear_of_boundaries(beta, yaw, offsets):
+    """Half the gap between the two nearest boresights' angles: the distance to a boundary."""
+    gaps = sorted(abs(math.remainder(beta - yaw - o, 2 * math.pi)) for o in offsets)
+    return math.pi - gaps[0] if len(gaps) == 1 else 0.5 * (gaps[1] - gaps[0])
+
+
+def _off_edges(profile, dist, alpha_u, alpha_v, clear_u, clear_v):
+    """The margin rule of the tables (half margins, as the checks of skyhaul_opt.margins)."""
+    u, v = abs(math.degrees(alpha_u)), abs(math.degrees(alpha_v))
+    p = profile
+    raw = (
+        p.f + p.d * dist + p.a * dist * dist + p.b * (u * u + v * v) + (p.c * dist + p.e) * (u + v)
+    )
+    half = 0.5 * SECTOR_MARGIN_RAD
+    return clear_u >= half and clear_v >= half and raw >= p.threshold + 0.5 * CAPACITY_MARGIN_MBPS
 
 
 def _layout(instance, kind):
@@ -307,7 +325,11 @@ def test_capacity_filter_keeps_combos_that_carry_the_smallest_user(tables_of, na
 
 
 def _enumerated_combos(t, need_of_link):
-    """Every (link, yaw_i, yaw_j) over the tables' yaw sets that passes the capacity filter."""
+    """Every (link, yaw_i, yaw_j) over the tables' yaw sets that passes the capacity filter.
+
+    Combos on an edge (a neighbour within the sector margin of a boundary, or a raw capacity
+    within the capacity margin of the threshold) are not offered (skyhaul_opt.margins).
+    """
     yaws = {n: np.flatnonzero(t.yaw_node == n).tolist() for n in np.unique(t.yaw_node)}
     profile = t.instance.profile
     found = set()
@@ -331,19 +353,22 @@ def _enumerated_combos(t, need_of_link):
         for node, other in ((a, b), (b, a)):
             layout = _layout(t.instance, t.kind[node])
             if layout is None or layout.unlimited:
-                ends.append([(-1, 0.0)])
+                ends.append([(-1, 0.0, math.inf)])
                 continue
             delta = t.positions[other] - t.positions[node]
             beta = math.atan2(delta[1], delta[0])
             options = []
             for var in yaws.get(node, []):
-                _, alpha = serving_radio(beta, t.yaw_value[var], layout.offsets_array)
-                options.append((var, float(alpha)))
+                yaw = t.yaw_value[var]
+                _, alpha = serving_radio(beta, yaw, layout.offsets_array)
+                clear = _clear_of_boundaries(beta, yaw, layout.offsets_array)
+                options.append((var, float(alpha), clear))
             ends.append(options)
         need = need_of_link(a, b)
-        for (vi, ai), (vj, aj) in itertools.product(*ends):
+        for (vi, ai, ci), (vj, aj, cj) in itertools.product(*ends):
             cap = float(_capacity(profile, dist, ai, aj))
-            if cap > 0 and cap >= need * (1 - 1e-12):
+            off_edges = _off_edges(profile, dist, ai, aj, ci, cj)
+            if off_edges and cap > 0 and cap >= need * (1 - 1e-12):
                 found.add((a, b, vi, vj))
     return found
 

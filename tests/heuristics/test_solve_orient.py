@@ -8,12 +8,15 @@ import numpy as np
 import pytest
 from scipy.optimize import linprog
 
+from skyhaul_opt.geometry import sector_clearance
+from skyhaul_opt.heuristics.neighbourhood import neighbourhood
 from skyhaul_opt.heuristics.solve_orient import (
     evaluate_orientation,
     orientation_lambda,
     solve_orient,
 )
 from skyhaul_opt.instance import RadioLayout
+from skyhaul_opt.margins import CAPACITY_MARGIN_MBPS, SECTOR_MARGIN_RAD
 
 
 def random_case(rng, count=None):
@@ -74,19 +77,39 @@ def test_the_papers_printed_formula_is_the_inverse():
     assert printed != pytest.approx(1 / ratios.sum())
 
 
+def _clear_yaws(yaws, layout, neighbours, far, loads, profile):
+    """Yaws keeping the margins (sector margin; capacity margin when every link exists)."""
+    bearings = np.arctan2(neighbours[:, 1], neighbours[:, 0])
+    clearance = sector_clearance(bearings[None, :], yaws[:, None], layout.offsets_array)
+    hood = neighbourhood((0, 0), layout, neighbours, far, loads, profile)
+    _, _, capacity = hood.links(yaws)
+    lost = (capacity <= 0).any(axis=1)
+    above = (capacity >= profile.threshold + CAPACITY_MARGIN_MBPS * (1 - 1e-6)).all(axis=1)
+    keep = (clearance.min(axis=1) >= SECTOR_MARGIN_RAD * (1 - 1e-6)) & (lost | above)
+    return yaws[keep]
+
+
 def test_exact_yaw_is_at_least_as_good_as_a_0_01_degree_grid(profile):
-    """On random cases the continuous optimum matches the best of a 0.01 deg grid."""
+    """On random cases the continuous optimum matches the best of a 0.01 deg grid.
+
+    Both are compared among the yaws that keep the margins (skyhaul_opt.margins): the search
+    never returns a yaw closer than the sector margin to a sector boundary, nor one with a
+    link within the capacity margin of the threshold.
+    """
     rng = np.random.default_rng(11)
     for _ in range(60):
         layout, neighbours, far, loads = random_case(rng)
         best = solve_orient((0, 0), layout, neighbours, far, loads, profile)
-        grid = np.radians(np.arange(0, math.degrees(layout.period), 0.01))
+        case = (layout, neighbours, far, loads, profile)
+        grid = _clear_yaws(np.radians(np.arange(0, math.degrees(layout.period), 0.01)), *case)
         values = orientation_lambda(grid, (0, 0), layout, neighbours, far, loads, profile)
         top = values.max()
         assert best.lam >= top * (1 - 1e-9) - 1e-12
         assert 0 <= best.yaw < layout.period
+        assert top <= 0 or len(_clear_yaws(np.array([best.yaw]), *case)) == 1
         if top > 0:
             fine = best.yaw + np.radians(np.linspace(-0.02, 0.02, 4001))
+            fine = _clear_yaws(fine, *case)
             local = orientation_lambda(fine, (0, 0), layout, neighbours, far, loads, profile)
             assert best.lam >= local.max() * (1 - 1e-9)
 
