@@ -24,7 +24,7 @@ import warnings
 from pathlib import Path
 
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import HealthCheck, Phase, example, given, settings
 
 
 def _load_harness():
@@ -40,6 +40,7 @@ def _load_harness():
 
 
 fuzz = _load_harness()
+Case = fuzz.Case
 
 #: per case; the slowest valid case here takes about 2 s on the 2-core reference machine
 BUDGET_S = 10.0
@@ -68,8 +69,13 @@ def check_contract(case) -> None:
         pytest.fail(f"{again.label}\n{fuzz.describe(reduced, again)}", pytrace=False)
 
 
+# Explicit examples run first: cases of issue 10 and ones benchmarks/fuzz.py found (2026-12-15).
+
+
 @fuzz_settings("instance")
 @given(case=fuzz.case_strategy("instance"))
+@example(case=Case("instance", "exp1-near", "solve steiner-mst", (("collide_id", 1),)))  # id R1
+@example(case=Case("instance", "exp1-near", "solve two-step", (("set_number", 183),)))  # radios 1
 def test_mutated_instances_keep_the_cli_contract(case):
     """Mutated instances through solve (every cheap method, a tiny MILP), verify, plot, migrate."""
     check_contract(case)
@@ -84,6 +90,7 @@ def test_mutated_solutions_keep_the_cli_contract(case):
 
 @fuzz_settings("plan")
 @given(case=fuzz.case_strategy("plan"))
+@example(case=Case("plan", "exp3-swap", "export-mission wpl", (("set_number", 2575157239),)))
 def test_mutated_plans_keep_the_cli_contract(case):
     """Mutated migration plans through export-mission (plan and WPL, ArduPilot and PX4)."""
     check_contract(case)
@@ -98,6 +105,14 @@ def test_mutated_profiles_keep_the_cli_contract(case):
 
 @fuzz_settings("csv")
 @given(case=fuzz.case_strategy("csv"))
+@example(
+    case=Case(
+        "csv",
+        "sample-thin",
+        "capacity fit --plot",
+        (("csv_keep_rows", 2507600352), ("csv_rename_header", 824459284)),
+    )
+)
 def test_mutated_measurement_csvs_keep_the_cli_contract(case):
     """Mutated measurement CSVs through capacity fit, with and without --plot."""
     check_contract(case)
@@ -105,6 +120,8 @@ def test_mutated_measurement_csvs_keep_the_cli_contract(case):
 
 @fuzz_settings("option")
 @given(case=fuzz.case_strategy("option"))
+@example(case=Case("option", "solve maxcap --yaw-step", "", (), 602730855))  # -0
+@example(case=Case("option", "export-mission --start-utc", "", (), 4008773450))  # year 9999
 def test_bad_option_values_keep_the_cli_contract(case):
     """One option of a valid command set to a bad value: non-finite, out of range, wrong name."""
     check_contract(case)
