@@ -5,13 +5,17 @@ from __future__ import annotations
 import copy
 import math
 import re
+import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
 
+from skyhaul_opt import __version__
+from skyhaul_opt.benchmarking import provenance as provenance_module
 from skyhaul_opt.benchmarking import tasks
 from skyhaul_opt.benchmarking.gap import _gap
-from skyhaul_opt.benchmarking.provenance import commit, provenance
+from skyhaul_opt.benchmarking.provenance import code_version, commit, provenance
 from skyhaul_opt.benchmarking.tasks import MethodRun, run_method
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance import instance_from_document
@@ -64,24 +68,63 @@ def test_the_gap_arithmetic():
     )
 
 
-def test_provenance_names_commit_date_cores_and_python():
-    """The provenance line: commit, ISO date, cores, Python implementation and version."""
+def test_provenance_names_version_commit_date_cores_and_python():
+    """The provenance line: package version, commit, ISO date, cores, Python and its version."""
     line = provenance()
-    assert re.fullmatch(r"commit \S+, \d{4}-\d{2}-\d{2}, \d+ cores, \w+ \d+\.\d+\.\d+\S*", line)
+    code = rf"(skyhaul_opt {re.escape(__version__)}, commit \S+|installed package skyhaul_opt \S+)"
+    assert re.fullmatch(code + r", \d{4}-\d{2}-\d{2}, \d+ cores, \w+ \d+\.\d+\.\d+\S*", line)
 
 
-def test_commit_outside_a_repository_is_unknown(tmp_path):
-    """commit() of a folder that is not a git checkout is 'unknown'."""
-    assert commit(tmp_path) == "unknown"
+def test_commit_outside_a_repository_is_none(tmp_path):
+    """commit() of a folder that is not a git checkout is None (no 'unknown' placeholder)."""
+    assert commit(tmp_path) is None
+
+
+def test_a_package_folder_not_tracked_by_the_surrounding_repository_has_no_commit(tmp_path):
+    """A package installed into a venv inside some other git repository is not that commit."""
+    if shutil.which("git") is None:
+        pytest.skip("no git")
+    subprocess.run(["git", "init", "-q", str(tmp_path)], check=True)
+    package = tmp_path / ".venv" / "site-packages" / "skyhaul_opt"
+    package.mkdir(parents=True)
+    (package / "__init__.py").write_text("")
+    assert commit(package) is None
+    assert provenance(package).startswith(f"installed package skyhaul_opt {__version__}, ")
+
+
+def test_without_a_checkout_the_report_says_installed_package_and_version(tmp_path):
+    """No git checkout: 'installed package skyhaul_opt X.Y.Z', never 'commit unknown'."""
+    line = provenance(tmp_path)
+    assert line.startswith(f"installed package skyhaul_opt {__version__}, ")
+    assert "unknown" not in line and "commit" not in line
+
+
+def test_without_git_at_all_the_report_says_installed_package(monkeypatch):
+    """git missing from PATH (OSError from the helper): the installed-package line too."""
+
+    def no_git(*args, **kwargs):
+        raise FileNotFoundError("git")
+
+    monkeypatch.setattr(provenance_module.subprocess, "run", no_git)
+    assert code_version() == f"installed package skyhaul_opt {__version__}"
+
+
+def test_in_a_checkout_the_report_names_version_and_commit(monkeypatch):
+    """A checkout: 'skyhaul_opt X.Y.Z, commit <hash>' (-dirty with local changes)."""
+    answers = {"ls-files": "__init__.py", "rev-parse": "abc1234", "status": " M x.py"}
+    monkeypatch.setattr(provenance_module, "_git", lambda where, *args: answers[args[0]])
+    assert code_version() == f"skyhaul_opt {__version__}, commit abc1234-dirty"
+    answers["status"] = ""
+    assert code_version() == f"skyhaul_opt {__version__}, commit abc1234"
 
 
 def test_provenance_records_the_commit_of_the_package_wherever_it_runs(tmp_path, monkeypatch):
     """From a folder outside the repository, the report still names the package's commit."""
-    expected = commit(ROOT)
-    if expected == "unknown":
+    expected = commit(ROOT / "skyhaul_opt")
+    if expected is None:
         pytest.skip("the package is not in a git checkout")
     monkeypatch.chdir(tmp_path)
-    assert provenance().startswith(f"commit {expected}, ")
+    assert provenance().startswith(f"skyhaul_opt {__version__}, commit {expected}, ")
 
 
 def test_a_method_that_finds_nothing_is_not_called_infeasible(paper_instances):
