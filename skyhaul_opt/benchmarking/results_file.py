@@ -4,7 +4,8 @@ A task (one instance) writes all its rows in one append, flushed and synced, eac
 the task key and how many rows the task has. On resume, a torn last line (no newline) and any
 task with fewer rows than it announced are dropped, and only the missing tasks are run. When
 every task is done, the file is rewritten atomically in task order, so an interrupted and
-resumed run ends with the same file as an uninterrupted one.
+resumed run ends with the same file as an uninterrupted one; a file already complete and in
+order is never rewritten.
 """
 
 from __future__ import annotations
@@ -98,8 +99,14 @@ class ResultsFile:
             os.fsync(stream.fileno())
 
     def finalize(self, order: Sequence[str]) -> list[dict[str, str]]:
-        """Rewrite the file in task order (atomically); return its rows."""
+        """Rewrite the file in task order (atomically) unless it is so already; return its rows.
+
+        A file already in order is left untouched (bytes and modification time), so a run that
+        computed nothing does not rewrite committed results.
+        """
         done = self.completed()
         rows = [row for key in order if key in done for row in done[key]]
-        atomic_write_text(self.path, ",".join(self.header) + "\n" + _render(self.header, rows))
+        text = ",".join(self.header) + "\n" + _render(self.header, rows)
+        if not self.path.is_file() or self.path.read_text(encoding="utf-8") != text:
+            atomic_write_text(self.path, text)
         return rows

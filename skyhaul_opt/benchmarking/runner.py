@@ -42,7 +42,13 @@ def run_tasks(
     jobs
         Worker processes (1: run in this process).
     progress
-        Show a progress bar with the ETA on stderr.
+        Show a progress bar with the ETA on stderr (never when every task is already done).
+
+    Returns
+    -------
+    tuple of list of dict
+        The result rows and the timing rows, in suite order (a file already complete and in
+        order is not rewritten).
     """
     order = [p.name for p in paths]
     done = results.completed()
@@ -51,7 +57,7 @@ def run_tasks(
     bar = tqdm(
         total=len(paths),
         initial=len(paths) - len(todo),
-        disable=not progress,
+        disable=not progress or not todo,  # no bar when there is nothing to run
         file=sys.stderr,
         unit="inst",
         dynamic_ncols=True,

@@ -118,11 +118,19 @@ def test_timings_are_not_duplicated_when_only_results_are_missing(suite, serial,
     assert {t["seconds"] for t in timings} == {"0.5"}
 
 
-def test_the_progress_bar_goes_to_stderr(serial, suite, capsys):
+def test_the_progress_bar_goes_to_stderr(serial, suite, tmp_path, capsys):
     """progress=True draws a tqdm bar on stderr (starting from the tasks already done)."""
-    run_tasks(suite, must_not_run, *files(serial[0]), jobs=1, progress=True)
+    lines = (serial[0] / "sim.csv").read_text().splitlines(keepends=True)
+    (tmp_path / "sim.csv").write_text("".join(lines[: 1 + 3 * len(sim.METHODS)]))
+    run_tasks(suite, sim.sim_work(), *files(tmp_path), jobs=1, progress=True)
     captured = capsys.readouterr()
-    assert "4/4" in captured.err and captured.out == ""
+    assert "3/4" in captured.err and "4/4" in captured.err and captured.out == ""
+
+
+def test_no_progress_bar_when_every_task_is_done(serial, suite, capsys):
+    """Nothing to run: no bar at all (a resumed, complete run prints nothing on stderr)."""
+    run_tasks(suite, must_not_run, *files(serial[0]), jobs=1, progress=True)
+    assert capsys.readouterr() == ("", "")
 
 
 def test_a_failure_with_two_jobs_loses_no_finished_task(tmp_path):
