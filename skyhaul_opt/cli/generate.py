@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from skyhaul_opt.cli.arguments import SEED
+from skyhaul_opt.cli.bench import folder
 from skyhaul_opt.suites import SUITES, generate_suite, write_suite
 
 
@@ -17,8 +19,12 @@ def register(commands: argparse._SubParsersAction) -> None:
         " See instances/README.md.",
     )
     parser.add_argument("suite", choices=sorted(SUITES), help="which suite")
-    parser.add_argument("--out", required=True, help="folder to write (created if missing)")
-    parser.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    parser.add_argument(
+        "--out", type=folder, required=True, help="folder to write (created if missing)"
+    )
+    parser.add_argument(
+        "--seed", type=SEED, default=1, help="random seed, 0 to 2**32 - 1 (default 1)"
+    )
     parser.set_defaults(run=run)
 
 

@@ -2,7 +2,8 @@
 
 A suite folder holds one instance file per instance and ``suite.json``: the suite's name, the
 seed, the command that made it and the instance files in order. Files are written atomically
-and ``suite.json`` last, so a folder with a manifest is complete.
+and ``suite.json`` last, so a folder with a manifest is complete; a file that already holds
+exactly its text is not rewritten.
 """
 
 from __future__ import annotations
@@ -54,10 +55,21 @@ def generate_suite(name: str, seed: int = 1) -> list[dict[str, Any]]:
     return documents
 
 
+def _write(path: Path, text: str) -> None:
+    """Write ``text`` atomically, unless the file already holds exactly it (left untouched)."""
+    if path.is_file() and path.read_bytes() == text.encode("utf-8"):
+        return
+    atomic_write_text(path, text)
+
+
 def write_suite(
     name: str, documents: list[dict[str, Any]], out: str | os.PathLike[str], seed: int
 ) -> Path:
-    """Write every instance file, then ``suite.json``; return the manifest's path."""
+    """Write every instance file, then ``suite.json``; return the manifest's path.
+
+    Files that already hold exactly what would be written are left untouched (bytes and
+    modification time), so regenerating a committed suite changes nothing.
+    """
     folder = Path(out)
     if folder.exists() and not folder.is_dir():
         raise InputError("<argument>", "--out", f"{folder} exists and is not a folder")
@@ -65,7 +77,7 @@ def write_suite(
     files = []
     for document in documents:
         path = folder / f"{document['name']}.json"
-        atomic_write_text(path, dumps_json(document))
+        _write(path, dumps_json(document))
         files.append(path.name)
     manifest = {
         "format": SUITE_FORMAT,
@@ -76,7 +88,7 @@ def write_suite(
         "instances": files,
     }
     target = folder / "suite.json"
-    atomic_write_text(target, dumps_json(manifest))
+    _write(target, dumps_json(manifest))
     return target
 
 

@@ -253,9 +253,12 @@ def corrupt_suite(tmp_path, zones) -> Path:
 def test_a_bad_instance_file_stops_the_run_with_one_line_and_keeps_the_done_tasks(
     corrupt_suite, tmp_path, capsys
 ):
-    """--jobs 1: the bad file is a one-line exit-2 error; the instance before it is kept."""
+    """--jobs 1: the bad file is a one-line exit-2 error; the instance before it is kept.
+
+    --quiet, because the start notice is progress output like the bar, not part of the error.
+    """
     out = tmp_path / "out"
-    result = in_process(capsys, "bench", "sim", corrupt_suite, "--out", out, "--no-progress")
+    result = in_process(capsys, "bench", "sim", corrupt_suite, "--out", out, "--quiet")
     assert_one_line_error(result, "paradise-z02-t01-a05.json", "demand_mbps")
     assert complete_tasks(out / "sim.csv") == ["paradise-z01-t01-a05.json"]
 
@@ -263,7 +266,7 @@ def test_a_bad_instance_file_stops_the_run_with_one_line_and_keeps_the_done_task
 def test_a_bad_instance_file_with_two_jobs_is_also_one_line(corrupt_suite, tmp_path):
     """--jobs 2: the same one-line exit-2 error as with one job."""
     out = tmp_path / "out"
-    result = skyhaul("bench", "sim", corrupt_suite, "--out", out, "--jobs", "2", "--no-progress")
+    result = skyhaul("bench", "sim", corrupt_suite, "--out", out, "--jobs", "2", "--quiet")
     assert_one_line_error(result, "paradise-z02-t01-a05.json", "demand_mbps")
 
 
@@ -299,3 +302,165 @@ def test_generate_paradise_writes_420_instances_and_a_manifest(tmp_path, zones):
         expected = paradise_document(1, zones, zone, topology, size)
         written = json.loads((out / f"{expected['name']}.json").read_text())
         assert written == expected
+
+
+@pytest.fixture(scope="module")
+def pair_suite(tmp_path_factory, zones) -> Path:
+    """A 2-instance suite (a fraction of a second of sim)."""
+    return tiny_suite(tmp_path_factory.mktemp("pair-suite"), zones, 2)
+
+
+def snapshot(folder: Path) -> dict[str, tuple[bytes, int]]:
+    """Every file of a folder (recursively): its bytes and modification time (ns)."""
+    return {
+        str(p.relative_to(folder)): (p.read_bytes(), p.stat().st_mtime_ns)
+        for p in sorted(folder.rglob("*"))
+        if p.is_file()
+    }
+
+
+def test_a_rerun_that_computes_nothing_leaves_every_file_untouched(pair_suite, tmp_path, capsys):
+    """Run twice: the second says 'nothing to compute' and changes no byte and no mtime."""
+    out = tmp_path / "out"
+    first = in_process(capsys, "bench", "sim", pair_suite, "--out", out)
+    assert first.returncode == 0, first.stderr
+    assert f"starting: no results yet in {out / 'sim.csv'}; 2 tasks to run" in first.stderr
+    before = snapshot(out)
+    assert set(before) == {"sim.csv", "sim_times.csv", "sim_run.json", "sim_report.md", "sim.png"}
+    second = in_process(capsys, "bench", "sim", pair_suite, "--out", out)
+    assert second.returncode == 0, second.stderr
+    assert second.stdout == (
+        f"nothing to compute: 2 of 2 tasks already in {out / 'sim.csv'}; reports left"
+        " unchanged; --fresh to re-run\n"
+    )
+    assert second.stderr == ""  # no notice and no progress bar
+    assert snapshot(out) == before
+
+
+def test_a_complete_csv_without_reports_gets_its_reports(pair_suite, tmp_path, capsys):
+    """Nothing to compute but a report missing (a run killed before it): the reports are written."""
+    out = tmp_path / "out"
+    assert in_process(capsys, "bench", "sim", pair_suite, "--out", out, "--quiet").returncode == 0
+    (out / "sim_report.md").unlink()
+    csv_before = (out / "sim.csv").read_bytes()
+    result = in_process(capsys, "bench", "sim", pair_suite, "--out", out, "--quiet")
+    assert result.returncode == 0 and "nothing to compute" not in result.stdout
+    assert (out / "sim_report.md").is_file() and (out / "sim.csv").read_bytes() == csv_before
+
+
+def test_a_resume_says_from_where_and_how_to_start_afresh(pair_suite, tmp_path, capsys):
+    """One task of two in the CSV: stderr names the file, the count and --fresh / --out."""
+    out = tmp_path / "out"
+    assert in_process(capsys, "bench", "sim", pair_suite, "--out", out, "--quiet").returncode == 0
+    lines = (out / "sim.csv").read_text().splitlines(keepends=True)
+    (out / "sim.csv").write_text("".join(lines[:5]))  # header and the first task's four rows
+    result = in_process(capsys, "bench", "sim", pair_suite, "--out", out, "--no-progress")
+    assert result.returncode == 0, result.stderr
+    assert result.stderr == (
+        f"resuming from {out / 'sim.csv'}: 1 of 2 tasks already there, 1 to run (--fresh"
+        " re-runs them all, --out DIR writes to another folder)\n"
+    )
+
+
+def test_quiet_prints_nothing_on_stderr(pair_suite, tmp_path, capsys):
+    """--quiet: no notice and no progress bar; the closing line on stdout stays."""
+    result = in_process(capsys, "bench", "sim", pair_suite, "--out", tmp_path / "o", "--quiet")
+    assert result.returncode == 0 and result.stderr == ""
+    assert result.stdout.startswith("2 instances; results in ")
+
+
+def interrupt_second_task(monkeypatch) -> None:
+    """Make the sim task raise KeyboardInterrupt (a Ctrl-C) on its second instance."""
+    from skyhaul_opt.benchmarking import sim
+
+    calls = []
+
+    def work(path):
+        calls.append(path)
+        if len(calls) == 2:
+            raise KeyboardInterrupt
+        return sim.sim_task(path)
+
+    monkeypatch.setattr(sim, "sim_work", lambda: work)
+
+
+def test_an_interrupted_fresh_run_leaves_the_old_results_and_is_resumed(
+    pair_suite, tmp_path, capsys, monkeypatch
+):
+    """--fresh stopped half-way: OUT unchanged; the plain command resumes it, then it replaces."""
+    out = tmp_path / "out"
+    assert in_process(capsys, "bench", "sim", pair_suite, "--out", out, "--quiet").returncode == 0
+    old = snapshot(out)
+    with monkeypatch.context() as patch:
+        interrupt_second_task(patch)
+        stopped = in_process(capsys, "bench", "sim", pair_suite, "--out", out, "--fresh")
+    assert stopped.returncode == 130
+    assert stopped.stderr.startswith(
+        f"fresh run: all 2 tasks, written to {out / 'sim.fresh'}/; the results and reports in"
+        f" {out / 'sim.csv'} (2 of 2 tasks) are replaced only when it completes\n"
+    )
+    assert {k: v for k, v in snapshot(out).items() if not k.startswith("sim.fresh")} == old
+    assert complete_tasks(out / "sim.fresh" / "sim.csv") == ["paradise-z01-t01-a05.json"]
+
+    resumed = in_process(capsys, "bench", "sim", pair_suite, "--out", out, "--no-progress")
+    assert resumed.returncode == 0, resumed.stderr
+    assert resumed.stderr.startswith(
+        f"resuming the unfinished --fresh run in {out / 'sim.fresh'}/: 1 of 2 tasks done"
+    )
+    assert not (out / "sim.fresh").exists()
+    assert (out / "sim.csv").read_bytes() == old["sim.csv"][0]  # deterministic results
+    assert (out / "sim_report.md").stat().st_mtime_ns != old["sim_report.md"][1]
+
+
+def test_results_of_other_parameters_need_fresh(pair_suite, tmp_path, capsys):
+    """A plain run refuses results made otherwise (one line naming --fresh); --fresh replaces."""
+    out = tmp_path / "out"
+    assert in_process(capsys, "bench", "sim", pair_suite, "--out", out, "--quiet").returncode == 0
+    record = out / "sim_run.json"
+    record.write_text(record.read_text().replace("methods ", "methods old, "))
+    changed = record.read_bytes()
+    assert_one_line_error(in_process(capsys, "bench", "sim", pair_suite, "--out", out), "--fresh")
+    assert record.read_bytes() == changed
+    result = in_process(capsys, "bench", "sim", pair_suite, "--out", out, "--fresh", "--quiet")
+    assert result.returncode == 0, result.stderr
+    assert "methods old" not in record.read_text() and not (out / "sim.fresh").exists()
+    assert "--fresh`" in (out / "sim_report.md").read_text()  # the recorded command
+
+
+BAD_OPTIONS = [
+    ("bench", "--jobs", "0"),
+    ("bench", "--jobs", "-1"),
+    ("bench", "--jobs", "257"),
+    ("bench", "--jobs", "1.5"),
+    ("bench", "--jobs", "two"),
+    ("bench", "--jobs", "9" * 40),
+    ("bench", "--time-limit", "0"),
+    ("bench", "--time-limit", "-5"),
+    ("bench", "--time-limit", "nan"),
+    ("bench", "--time-limit", "inf"),
+    ("bench", "--time-limit", "1e9"),
+    ("bench", "--time-limit", "soon"),
+    ("bench", "--out", ""),
+    ("generate", "--seed", "-1"),
+    ("generate", "--seed", str(2**32)),
+    ("generate", "--seed", "1.5"),
+    ("generate", "--seed", "nan"),
+    ("generate", "--seed", "9" * 5000),
+    ("generate", "--out", ""),
+]
+
+
+@pytest.mark.parametrize(("command", "option", "value"), BAD_OPTIONS)
+def test_every_bad_option_value_is_one_line_exit_2_before_any_work(
+    command, option, value, pair_suite, tmp_path, monkeypatch, capsys
+):
+    """A bad value: exit 2, one stderr line naming the option, no traceback, nothing written."""
+    monkeypatch.chdir(tmp_path)
+    if command == "bench":
+        args = ["bench", "sim", pair_suite, "--out", "results", option, value]
+    else:
+        args = ["generate", "small", "--out", "suite", option, value]
+    result = in_process(capsys, *args)
+    assert_one_line_error(result, f"argument {option}: ")
+    assert result.stdout == ""
+    assert list(tmp_path.iterdir()) == []
