@@ -105,3 +105,64 @@ def test_degrees_exact_round_trips_angles_on_the_degree_grid(angle):
     assert math.radians(degrees_exact(snapped)) == snapped
     assert on_degree_grid(snapped) == snapped  # idempotent
     assert degrees_exact(snapped) == pytest.approx(math.degrees(angle), rel=1e-14, abs=1e-300)
+
+
+# ------------------------------------------------------------------ the tie rule (issue 10.8)
+
+EXACT_TIES = np.radians([120.0, 0.0])  # +60 and -60 deg off the boresight of radio 0 at yaw 60
+
+
+@pytest.mark.parametrize("yaw_deg", [60.0, 780.0, -300.0, 420.0, 60.0 + 1e-9, 60.0 - 1e-9])
+def test_boundary_ties_go_to_the_lowest_radio_whatever_the_turn(yaw_deg):
+    """Neighbours exactly +-60 deg off radio 0 of three radios are served by radio 0.
+
+    Yaws equal modulo 360 deg (60, 780, -300, 420) and yaws within the tie tolerance of them
+    (1e-9 deg = 1.7e-11 rad) give the same radios: the operands are reduced modulo 2 pi
+    first and differences within SECTOR_TIE_TOL_RAD are ties, won by the lower radio index.
+    (A bare argmin gave radio 2 for the second neighbour at 780 deg and at 60 + 1e-9 deg.)
+    """
+    radio, alpha = serving_radio(EXACT_TIES, math.radians(yaw_deg), THREE)
+    assert radio.tolist() == [0, 0]
+    assert np.abs(alpha) == pytest.approx([math.pi / 3, math.pi / 3], abs=1e-9)
+
+
+def test_a_clear_difference_beyond_the_tolerance_is_not_a_tie():
+    """1e-6 deg past the boundary (1.7e-8 rad, above the 1e-9 rad tolerance) the nearer radio wins.
+
+    The tolerance only absorbs rounding; it never overrides a real difference.
+    """
+    from skyhaul_opt.geometry import SECTOR_TIE_TOL_RAD
+
+    assert math.radians(1e-6) > 10 * SECTOR_TIE_TOL_RAD
+    radio, _ = serving_radio(EXACT_TIES, math.radians(60.0 + 1e-6), THREE)
+    assert radio.tolist() == [0, 2]
+    radio, _ = serving_radio(EXACT_TIES, math.radians(60.0 - 1e-6), THREE)
+    assert radio.tolist() == [1, 0]
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.floats(-math.pi, math.pi),
+    st.floats(-1e4, 1e4),
+    st.integers(-20, 20),
+    st.integers(1, 5),
+)
+def test_yaws_a_whole_number_of_turns_apart_pick_the_same_radio(beta, yaw, turns, count):
+    """yaw and yaw + 2 pi k give the same radio and (to rounding) the same angle."""
+    offsets = np.radians(np.arange(count) * 360.0 / count)
+    r1, a1 = serving_radio(beta, yaw, offsets)
+    r2, a2 = serving_radio(beta, yaw + turns * 2 * math.pi, offsets)
+    if abs(abs(float(a1)) - math.pi / count) > 1e-9:  # off a boundary: same radio
+        assert int(r1) == int(r2)
+    assert abs(float(a1)) == pytest.approx(abs(float(a2)), abs=1e-9)
+
+
+def test_sector_clearance_is_the_distance_to_the_nearest_boundary():
+    """Half the gap between the two nearest boresights: 0 on a boundary, pi/M on a boresight."""
+    from skyhaul_opt.geometry import sector_clearance
+
+    clear = sector_clearance(np.radians([120.0, 60.0, 100.0]), math.radians(60.0), THREE)
+    assert clear == pytest.approx(np.radians([0.0, 60.0, 20.0]), abs=1e-12)
+    assert float(sector_clearance(math.radians(170.0), 0.0, [0.0])) == pytest.approx(
+        math.radians(10.0)
+    )
