@@ -132,3 +132,23 @@ def test_write_suite_into_an_existing_file_is_an_input_error(tmp_path, documents
     target.write_text("")
     with pytest.raises(InputError):
         write_suite("tiny", documents, target, 1)
+
+
+def test_rewriting_the_same_suite_leaves_every_file_untouched(tmp_path, documents):
+    """write_suite twice with the same documents: no file's bytes or mtime change."""
+    write_suite("tiny", documents, tmp_path, 1)
+    before = {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in tmp_path.iterdir()}
+    write_suite("tiny", documents, tmp_path, 1)
+    after = {p.name: (p.read_bytes(), p.stat().st_mtime_ns) for p in tmp_path.iterdir()}
+    assert after == before
+
+
+def test_a_changed_document_is_rewritten(tmp_path, documents):
+    """Another seed in the manifest, another document: those files are rewritten."""
+    write_suite("tiny", documents, tmp_path, 1)
+    changed = [{**documents[0], "name": documents[0]["name"]}, *documents[1:]]
+    changed[0]["applications"] = documents[0]["applications"][:1]
+    write_suite("tiny", changed, tmp_path, 2)
+    assert json.loads((tmp_path / "suite.json").read_text())["seed"] == 2
+    written = json.loads((tmp_path / f"{documents[0]['name']}.json").read_text())
+    assert written == changed[0]
