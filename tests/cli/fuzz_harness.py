@@ -1403,11 +1403,8 @@ def signature(case: Case, outcome: Outcome) -> str:
     if outcome.failure == "partial output":
         return f"partial output: {command}"
     if outcome.failure == "wrong exit code":
-        why = (
-            re.sub(r"\d+", "N", outcome.detail.split(":", 1)[-1])
-            if "expected" in outcome.detail
-            else ""
-        )
+        why = outcome.detail.split("expected 2: ", 1)[1] if "expected 2: " in outcome.detail else ""
+        why = re.sub(r"\([^)]*\)|'[^']*' ", "", why)  # the literal or value: one group for all
         because = f" ({why.strip()})" if why else ""
         return f"wrong exit code: {command} exit {outcome.exit_code}{because}"
     return f"{outcome.failure}: {command}"
