@@ -12,8 +12,9 @@ from __future__ import annotations
 # fly (a relay hop is at most a few hundred metres), and keeps every distance exact in floats.
 MAX_COORDINATE_M = 100_000.0
 
-# Angles people write in instance files (degrees): one turn either way.
-MAX_INSTANCE_ANGLE_DEG = 360.0
+# Angles people and generators write in instance files (degrees): two turns either way, so that
+# a bearing written as a sum (a base plus a spread, 400 = 40) is still accepted.
+MAX_INSTANCE_ANGLE_DEG = 720.0
 # Yaws programs write in solution and plan files (degrees): ten turns either way, so that an
 # unwrapped sum of a yaw and an offset is still accepted.
 MAX_YAW_DEG = 3600.0

@@ -57,9 +57,9 @@ EXPECTED: dict[str, tuple[str, str]] = {
     # sane ranges (skyhaul_opt/limits.py, docs/formats.md)
     "application-x-null.json": ("applications[0].x", "must be a number, got null"),
     "name-of-spaces.json": ("name", "must contain a character other than spaces"),
-    "bearing-1e308.json": ("applications[0].theta_deg", "must be <= 360, got 1e+308"),
+    "bearing-1e308.json": ("applications[0].theta_deg", "must be <= 720, got 1e+308"),
     "distance-beyond-100-km.json": ("applications[0].r", "must be <= 100000, got 300000"),
-    "offset-1e308.json": ("ground_station.offsets_deg[1]", "must be <= 360"),
+    "offset-1e308.json": ("ground_station.offsets_deg[1]", "must be <= 720"),
     "ceiling-1e308.json": ("altitude.ceiling_m", "must be <= 1000"),
     "demand-1e308.json": ("applications[1].demand_mbps", "must be <= 100000"),
     "speed-of-sound.json": ("flight.horizontal_speed_mps", "must be <= 100, got 343"),
