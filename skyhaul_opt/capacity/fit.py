@@ -22,12 +22,13 @@ J. Wooldridge, *Introductory Econometrics*, section 8.4 (feasible GLS for hetero
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from skyhaul_opt.capacity.measurements import Measurements
-from skyhaul_opt.capacity.profile import RadioProfile
+from skyhaul_opt.capacity.profile import MAX_CAP_MBPS, RadioProfile
 from skyhaul_opt.errors import InputError
 
 COEFFICIENTS = ("a", "b", "c", "d", "e", "f")
@@ -88,6 +89,15 @@ class FitResult:
         }
 
 
+def _check_limits(threshold: float, cap: float) -> None:
+    if not (math.isfinite(threshold) and 0.0 < threshold < MAX_CAP_MBPS):
+        problem = f"must be > 0 and < {MAX_CAP_MBPS:g}, got {threshold}"
+        raise InputError("<argument>", "threshold", problem)
+    if not (math.isfinite(cap) and threshold < cap <= MAX_CAP_MBPS):
+        problem = f"must be above the threshold ({threshold:g}) and <= {MAX_CAP_MBPS:g}, got {cap}"
+        raise InputError("<argument>", "cap", problem)
+
+
 def design_matrix(distance: np.ndarray, angle_deg: np.ndarray) -> np.ndarray:
     """Columns ``D^2, u^2, u D, D, u, 1`` with ``u = |angle|`` (the order of ``a..f``)."""
     u = np.abs(angle_deg)
@@ -126,9 +136,13 @@ def fit_profile(
     Raises
     ------
     InputError
-        With too few connected samples, or when the samples cannot determine the six
-        coefficients.
+        When ``threshold`` or ``cap`` is out of range (``0 < threshold < cap <=
+        MAX_CAP_MBPS``; source ``"<argument>"``), with too few connected samples, when the
+        samples cannot determine the six coefficients, or when the fitted profile would be
+        unusable (:meth:`RadioProfile.problems`, e.g. no aligned distance reaches the
+        threshold). Nothing is returned, so nothing can be written.
     """
+    _check_limits(threshold, cap)
     keep = (data.throughput > 0) & (data.throughput < cap)
     used = int(keep.sum())
     if used < MIN_ROWS:
@@ -180,6 +194,13 @@ def fit_profile(
         cap=cap,
         description=f"fitted by skyhaul capacity fit to {used} samples from {source}",
     )
+    problems = profile.problems()
+    if problems:
+        key, problem = problems[0]
+        raise InputError(source, "", f"the fitted profile is unusable: {key}: {problem}")
+    if not all(math.isfinite(v) for v in (r2_weighted, r2, power)):
+        problem = "the fit is degenerate (the connected samples hardly vary)"
+        raise InputError(source, "", problem)
     return FitResult(
         profile=profile,
         r2_weighted=float(r2_weighted),

@@ -7,7 +7,9 @@ A measurement CSV has a header and one row per throughput sample::
     40,-90,312.5
 
 ``angle_deg`` is the off-boresight angle of the rotated end (the other end aligned), as in
-the paper's campaign; a throughput of 0 records no connectivity.
+the paper's campaign; a throughput of 0 records no connectivity. The file is UTF-8 (a
+byte-order mark, as spreadsheets write, is accepted) and at most 64 MiB; every value must be
+finite and in its sane range (:data:`RANGES`).
 """
 
 from __future__ import annotations
@@ -21,11 +23,21 @@ from pathlib import Path
 
 import numpy as np
 
-from skyhaul_opt.capacity.profile import RadioProfile
+from skyhaul_opt.capacity.profile import MAX_CAP_MBPS, MAX_RANGE_M, RadioProfile
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.fileio import atomic_write_text
+from skyhaul_opt.fileio import atomic_write_text, decode_utf8, read_limited_bytes
 
 COLUMNS = ("distance_m", "angle_deg", "throughput_mbps")
+RANGES = {
+    "distance_m": (0.0, MAX_RANGE_M),
+    "angle_deg": (-180.0, 180.0),
+    "throughput_mbps": (0.0, MAX_CAP_MBPS),
+}
+"""Inclusive range of each column."""
+MAX_NOISE = 1.0
+"""Relative noise of synthetic samples is below this (at 1 a sample's spread is its value)."""
+MAX_SAMPLES_PER_CELL = 1000
+"""Most synthetic samples per cell (231 cells: at most 231,000 rows, about 4 MB)."""
 
 
 @dataclass(frozen=True)
@@ -48,13 +60,15 @@ def read_measurements(path: str | os.PathLike[str]) -> Measurements:
     InputError
         Naming the file, the row and column, and the problem.
     """
-    source = Path(path).name
+    source = Path(path).name or str(path)
+    text = decode_utf8(read_limited_bytes(path), source)
     try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(source, "", "no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(source, "", f"cannot read: {exc}") from None
+        return _parse(text, source)
+    except csv.Error as exc:  # a NUL byte, a field over the csv module's size limit, ...
+        raise InputError(source, "", f"not a valid CSV file: {exc}") from None
+
+
+def _parse(text: str, source: str) -> Measurements:
     reader = csv.reader(io.StringIO(text))
     header = next(reader, None)
     if header is None:
@@ -76,15 +90,15 @@ def read_measurements(path: str | os.PathLike[str]) -> Measurements:
             try:
                 value = float(row[index])
             except ValueError:
-                raise InputError(source, where, f"not a number: {row[index]!r}") from None
+                raise InputError(source, where, f"not a number: {_shown(row[index])!r}") from None
             if not math.isfinite(value):
-                raise InputError(source, where, f"must be finite, got {row[index]}")
+                raise InputError(source, where, f"must be finite, got {_shown(row[index])}")
+            low, high = RANGES[name]
+            if value < low:
+                raise InputError(source, where, f"must be >= {low:g}, got {_shown(row[index])}")
+            if value > high:
+                raise InputError(source, where, f"must be <= {high:g}, got {_shown(row[index])}")
             values.append(value)
-        if values[0] < 0:
-            raise InputError(source, f"row {number}.distance_m", f"must be >= 0, got {values[0]}")
-        if values[2] < 0:
-            problem = f"must be >= 0, got {values[2]}"
-            raise InputError(source, f"row {number}.throughput_mbps", problem)
         rows.append(values)
     if not rows:
         raise InputError(source, "", "no measurement rows")
@@ -92,14 +106,37 @@ def read_measurements(path: str | os.PathLike[str]) -> Measurements:
     return Measurements(data[:, 0], data[:, 1], data[:, 2])
 
 
-def write_measurements(measurements: Measurements, path: str | os.PathLike[str]) -> None:
-    """Write a measurement CSV atomically."""
+def _shown(cell: str) -> str:
+    cell = cell.strip()
+    return cell if len(cell) <= 24 else cell[:21] + "..."
+
+
+def write_measurements(
+    measurements: Measurements,
+    path: str | os.PathLike[str],
+    *,
+    option: str = "",
+    allow_stdout: bool = False,
+) -> None:
+    """Write a measurement CSV atomically (see :func:`skyhaul_opt.fileio.atomic_write_text`).
+
+    Parameters
+    ----------
+    measurements
+        The samples.
+    path
+        The file; ``"-"`` for standard output when ``allow_stdout``.
+    option
+        The option that named ``path``, for messages.
+    allow_stdout
+        Whether ``"-"`` means standard output.
+    """
     lines = [",".join(COLUMNS)]
     for d, a, t in zip(
         measurements.distance, measurements.angle_deg, measurements.throughput, strict=True
     ):
         lines.append(f"{d:g},{a:g},{t:.2f}")
-    atomic_write_text(path, "\n".join(lines) + "\n")
+    atomic_write_text(path, "\n".join(lines) + "\n", option=option, allow_stdout=allow_stdout)
 
 
 def sample_measurements(
@@ -123,11 +160,11 @@ def sample_measurements(
     profile
         The model the samples come from.
     seed
-        Seed of the random generator; the output is a deterministic function of it.
+        Seed of the random generator (>= 0); the output is a deterministic function of it.
     noise
-        Relative standard deviation of a sample.
+        Relative standard deviation of a sample, in ``[0, MAX_NOISE)``.
     samples_per_cell
-        Samples per (distance, angle) cell.
+        Samples per (distance, angle) cell, from 1 to :data:`MAX_SAMPLES_PER_CELL`.
     distances, angles_deg
         Override the measurement grid.
 
@@ -135,7 +172,20 @@ def sample_measurements(
     -------
     Measurements
         The samples, grid order.
+
+    Raises
+    ------
+    InputError
+        When ``seed``, ``noise`` or ``samples_per_cell`` is out of range (source
+        ``"<argument>"``, the parameter as path).
     """
+    if not (isinstance(seed, int) and seed >= 0):
+        raise InputError("<argument>", "seed", f"must be an integer >= 0, got {seed!r}")
+    if not (math.isfinite(noise) and 0.0 <= noise < MAX_NOISE):
+        raise InputError("<argument>", "noise", f"must lie in [0, {MAX_NOISE:g}), got {noise}")
+    if not 1 <= samples_per_cell <= MAX_SAMPLES_PER_CELL:
+        problem = f"must lie in [1, {MAX_SAMPLES_PER_CELL}], got {samples_per_cell}"
+        raise InputError("<argument>", "samples_per_cell", problem)
     rng = np.random.default_rng(seed)
     distances = np.arange(40.0, 401.0, 40.0) if distances is None else np.asarray(distances)
     angles_deg = np.arange(-100.0, 101.0, 10.0) if angles_deg is None else np.asarray(angles_deg)

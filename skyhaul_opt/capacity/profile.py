@@ -27,6 +27,14 @@ from scipy.optimize import minimize_scalar
 _DEG_PER_RAD = 180.0 / math.pi
 MAX_ANGLE_DEG = 180.0
 
+# Sane ranges of a profile (docs/formats.md): a 60 GHz radio is far from every one of them.
+MAX_CAP_MBPS = 100_000.0
+"""Largest threshold or cap a profile may have (Mbps)."""
+MAX_COEFFICIENT = 1e6
+"""Largest magnitude of a coefficient ``a..f``."""
+MAX_RANGE_M = 100_000.0
+"""Longest aligned range at the threshold a profile may have (metres; 100 km)."""
+
 
 @dataclass(frozen=True)
 class RadioProfile:
@@ -60,16 +68,27 @@ class RadioProfile:
     def problems(self) -> list[tuple[str, str]]:
         """Reasons why the profile cannot describe a radio, as ``(field, problem)`` pairs.
 
-        A usable profile has finite coefficients, ``0 < threshold < cap``, a capacity that
+        A usable profile has finite coefficients of magnitude at most
+        :data:`MAX_COEFFICIENT`, ``0 < threshold < cap <= MAX_CAP_MBPS``, a capacity that
         eventually decreases with distance (``a < 0``, or ``a == 0`` and ``d < 0``; otherwise
-        links would have unbounded range) and at least one aligned distance that reaches the
-        threshold.
+        links would have unbounded range) and a positive aligned range at the threshold (some
+        distance beyond 0 where the aligned capacity reaches it) of at most
+        :data:`MAX_RANGE_M`.
         """
         found: list[tuple[str, str]] = []
         keys = {"threshold": "threshold_mbps", "cap": "cap_mbps"}
         for key in ("a", "b", "c", "d", "e", "f", "threshold", "cap"):
-            if not math.isfinite(getattr(self, key)):
-                found.append((keys.get(key, key), f"must be finite, got {getattr(self, key)}"))
+            name = keys.get(key, f"coefficients.{key}")
+            value = getattr(self, key)
+            if not math.isfinite(value):
+                found.append((name, f"must be finite, got {value}"))
+            elif key in "abcdef" and abs(value) > MAX_COEFFICIENT:
+                found.append(
+                    (
+                        name,
+                        f"must lie in [-{MAX_COEFFICIENT:g}, {MAX_COEFFICIENT:g}], got {value:g}",
+                    )
+                )
         if found:
             return found
         if self.threshold <= 0:
@@ -78,6 +97,8 @@ class RadioProfile:
             found.append(
                 ("cap_mbps", f"must be above threshold_mbps ({self.threshold:g}), got {self.cap:g}")
             )
+        elif self.cap > MAX_CAP_MBPS:
+            found.append(("cap_mbps", f"must be <= {MAX_CAP_MBPS:g}, got {self.cap:g}"))
         if not (self.a < 0 or (self.a == 0 and self.d < 0)):
             found.append(
                 (
@@ -85,8 +106,16 @@ class RadioProfile:
                     "capacity must decrease with distance (need a < 0, or a = 0 and d < 0)",
                 )
             )
-        elif not found and math.isnan(self.max_range(self.threshold)):
-            found.append(("coefficients", "no aligned distance reaches the threshold"))
+        elif not found:
+            reach = self.max_range(self.threshold)
+            if math.isnan(reach) or reach <= 0:
+                found.append(("coefficients", "no aligned distance reaches the threshold"))
+            elif reach > MAX_RANGE_M:
+                problem = (
+                    f"the aligned range at the threshold is {reach:.4g} m,"
+                    f" more than {MAX_RANGE_M:g} m"
+                )
+                found.append(("coefficients", problem))
         return found
 
     def raw(self, dist: ArrayLike, alpha_u_deg: ArrayLike, alpha_v_deg: ArrayLike) -> NDArray:

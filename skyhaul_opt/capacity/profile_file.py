@@ -14,6 +14,7 @@ referred to by name.
 
 from __future__ import annotations
 
+import math
 import os
 from importlib import resources
 from pathlib import Path
@@ -24,7 +25,7 @@ import pydantic
 from skyhaul_opt.capacity.profile import RadioProfile
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
-from skyhaul_opt.validation import validate
+from skyhaul_opt.validation import show_value, validate
 
 _STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
 
@@ -56,6 +57,14 @@ class ProfileFile(ProfileSpec):
     """A profile file; ``fit`` holds the statistics written by ``skyhaul capacity fit``."""
 
     fit: dict[str, Any] | None = None
+
+    @pydantic.field_validator("fit")
+    @classmethod
+    def _finite_numbers(cls, value: dict[str, Any] | None) -> dict[str, Any] | None:
+        for key, item in (value or {}).items():
+            if isinstance(item, float) and not math.isfinite(item):
+                raise ValueError(f"{key} must be a finite number, got {show_value(item)}")
+        return value
 
 
 def profile_from_spec(spec: ProfileSpec, source: str, path: str) -> RadioProfile:
@@ -92,7 +101,8 @@ def read_profile(path: str | os.PathLike[str]) -> RadioProfile:
     Raises
     ------
     InputError
-        When the file is missing, malformed or describes no usable radio.
+        When the file is missing, a directory, too large, malformed, or describes no usable
+        radio (see :meth:`RadioProfile.problems` for the sane ranges).
     """
     source = Path(path).name
     spec = validate(ProfileFile, read_json(path), source)
@@ -113,11 +123,36 @@ def profile_document(profile: RadioProfile, fit: dict[str, Any] | None = None) -
     return document
 
 
+def profile_text(profile: RadioProfile, fit: dict[str, Any] | None = None) -> str:
+    """The text of a profile file (indented JSON)."""
+    return dumps_json(profile_document(profile, fit))
+
+
 def write_profile(
-    profile: RadioProfile, path: str | os.PathLike[str], fit: dict[str, Any] | None = None
+    profile: RadioProfile,
+    path: str | os.PathLike[str],
+    fit: dict[str, Any] | None = None,
+    *,
+    option: str = "",
+    allow_stdout: bool = False,
 ) -> None:
-    """Write a profile file atomically."""
-    atomic_write_text(path, dumps_json(profile_document(profile, fit)))
+    """Write a profile file atomically (see :func:`skyhaul_opt.fileio.atomic_write_text`).
+
+    Parameters
+    ----------
+    profile
+        The profile.
+    path
+        The file; ``"-"`` for standard output when ``allow_stdout``.
+    fit
+        Statistics of the fit, recorded as ``fit``.
+    option
+        The option that named ``path``, for messages.
+    allow_stdout
+        Whether ``"-"`` means standard output.
+    """
+    text = profile_text(profile, fit)
+    atomic_write_text(path, text, option=option, allow_stdout=allow_stdout)
 
 
 def bundled_profile_dirs() -> list[Path]:

@@ -111,7 +111,7 @@ def test_best_capacity_finds_an_interior_angular_optimum():
         ({"a": 0.0, "d": 0.0}, "coefficients"),
         ({"cap": 50.0}, "cap_mbps"),
         ({"f": 50.0}, "coefficients"),
-        ({"b": math.nan}, "b"),
+        ({"b": math.nan}, "coefficients.b"),
     ],
 )
 def test_unusable_profiles_are_reported(changes, field):
