@@ -14,6 +14,7 @@ from skyhaul_opt.instance import read_instance
 from skyhaul_opt.migration import read_plan
 from skyhaul_opt.missions import Home, MissionOptions, export_missions, parse_utc, write_export
 from skyhaul_opt.missions.build import MIN_MARGIN_S
+from skyhaul_opt.missions.export import check_export_folder
 
 MAX_MARGIN_S = 3600.0  # an hour of slack per phase is already far more than any autopilot needs
 
@@ -86,6 +87,7 @@ def _home(text: str) -> tuple[str, Home]:
 
 def run(args: argparse.Namespace) -> int:
     """Export, report and write."""
+    check_export_folder(args.out)  # before any work
     instance = read_instance(args.instance)
     plan = read_plan(args.plan)
     start = parse_utc(args.start_utc) if args.start_utc else None

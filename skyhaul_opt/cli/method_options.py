@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import sys
+from collections.abc import Callable
 from typing import Any
 
 from skyhaul_opt.cli.arguments import MAX_LENGTH_M, SECONDS, integer, real
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.errors import InputError
+from skyhaul_opt.fileio import STDOUT
 from skyhaul_opt.formulations.grid import GridParameters
 from skyhaul_opt.formulations.highs_backend import SolverSettings
 
@@ -152,9 +155,17 @@ def _grid(args: argparse.Namespace) -> GridParameters:
         raise InputError("<argument>", "grid", str(exc)) from None
 
 
+def _reporter(args: argparse.Namespace) -> Callable[[str], None]:
+    """Where the MILP's own lines go: standard error when the solution goes to standard output."""
+    stream = sys.stderr if args.output == STDOUT else sys.stdout
+    return lambda line: print(line, file=stream)
+
+
 def _settings(args: argparse.Namespace) -> SolverSettings:
     # the values were range-checked when the command line was parsed
-    return SolverSettings(args.time_limit, args.mip_gap, args.threads, log=not args.quiet)
+    # the solver's log is written to standard output, which then carries the solution file
+    log = not args.quiet and args.output != STDOUT
+    return SolverSettings(args.time_limit, args.mip_gap, args.threads, log=log)
 
 
 # Options each method accepts, beyond --target-lambda and --quiet.
@@ -257,7 +268,7 @@ def method_options(args: argparse.Namespace, auto_seeds) -> dict[str, Any]:
             "seeds": seeds,
             "write_model": args.write_model,
             "relay_limit": args.relay_limit,
-            "report": None if args.quiet else print,
+            "report": None if args.quiet else _reporter(args),
         }
     if args.method == "milp-steiner":
         return {"grid": _grid(args), "settings": _settings(args)}

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from skyhaul_opt.cli.arguments import point
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.errors import InputError, NoSolutionError
+from skyhaul_opt.fileio import STDOUT, check_output_target
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.migration import plan_migration, write_plan
 from skyhaul_opt.migration.matching import METHODS
@@ -26,7 +28,13 @@ def register(commands: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "configurations", nargs="+", metavar="OLD NEW", help="solution or configuration files"
     )
-    parser.add_argument("-o", "--output", required=True, help="plan file to write (JSON)")
+    parser.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        help="plan file to write (JSON, atomically; - for standard output, which then carries"
+        " only the plan: the summary goes to standard error)",
+    )
     parser.add_argument(
         "--from-ground",
         action="store_true",
@@ -50,6 +58,7 @@ def register(commands: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Plan, check, write and summarize."""
+    check_output_target(args.output, "--output", allow_stdout=True)  # before any work
     instance = read_instance(args.instance)
     expected = 1 if args.from_ground else 2
     if len(args.configurations) != expected:
@@ -64,30 +73,34 @@ def run(args: argparse.Namespace) -> int:
             f" {instance.source}: {'; '.join(report.reasons)}"
         )
     plan = plan_migration(instance, old, new, args.depot, args.matching)
-    write_plan(plan, args.output)
+    write_plan(plan, args.output, option="--output", allow_stdout=True)
+    stream = sys.stderr if args.output == STDOUT else sys.stdout
+    for line in _summary(plan, args.output):
+        print(line, file=stream)
+    return 0
+
+
+def _summary(plan, output: str) -> list[str]:
+    """The plan in a few lines."""
     relays = plan.moves.relay_moves
     moved = [m for m in relays if m.length > 1e-9]
     launched = sum(m.start_on_ground for m in relays)
     landed = sum(m.end_on_ground for m in relays)
     apps = [m for m in plan.moves.moves if m.role == "application" and m.moves]
-    print(
+    layers = ", ".join(f"{j:+d}" for j in plan.layers_used)
+    lines = [
         f"moves       {len(moved)} relays ({launched} launch, {landed} land),"
-        f" {len(apps)} applications"
-    )
-    print(
+        f" {len(apps)} applications",
         f"bottleneck  {plan.moves.matching.bottleneck:.1f} m (total"
-        f" {plan.moves.matching.total:.1f} m, {plan.moves.method})"
-    )
-    print(
-        f"layers      {plan.colouring.colours} ({', '.join(f'{j:+d}' for j in plan.layers_used)};"
-        f" {plan.colouring.method})"
-    )
-    for name, start, end in plan.phases:
-        print(f"phase       {name}: {start:.1f} - {end:.1f} s")
-    print(f"makespan    {plan.makespan:.1f} s")
-    print(
+        f" {plan.moves.matching.total:.1f} m, {plan.moves.method})",
+        f"layers      {plan.colouring.colours} ({layers}; {plan.colouring.method})",
+    ]
+    lines += [f"phase       {name}: {start:.1f} - {end:.1f} s" for name, start, end in plan.phases]
+    lines.append(f"makespan    {plan.makespan:.1f} s")
+    lines.append(
         f"separation  {plan.safety.min_separation:.2f} m at least (safety distance"
         f" {plan.safety.safety:g} m)"
     )
-    print(f"plan written to {args.output}")
-    return 0
+    if output != STDOUT:
+        lines.append(f"plan written to {output}")
+    return lines

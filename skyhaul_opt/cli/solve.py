@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import sys
 
 from skyhaul_opt.cli.arguments import LAMBDA
 from skyhaul_opt.cli.method_options import add_method_arguments, method_options
 from skyhaul_opt.configuration.files import write_solution
 from skyhaul_opt.errors import SkyhaulError
+from skyhaul_opt.fileio import STDOUT, check_output_target
 from skyhaul_opt.heuristics.min_drone import solve_min_drone
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.methods import DEFAULT_METHOD, METHODS
@@ -29,7 +31,12 @@ def register(commands: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--method", default=DEFAULT_METHOD, choices=sorted(METHODS), help="the solver"
     )
-    parser.add_argument("-o", "--output", help="write the solution file here (atomically)")
+    parser.add_argument(
+        "-o",
+        "--output",
+        help="write the solution file here (atomically; - for standard output, which then"
+        " carries only the solution: the summary goes to standard error)",
+    )
     parser.add_argument(
         "--target-lambda",
         type=LAMBDA,
@@ -106,6 +113,12 @@ def _milp_lines(statistics: dict) -> list[str]:
 
 def run(args: argparse.Namespace) -> int:
     """Solve, print the summary, write the solution."""
+    # refuse an output that cannot be written before any work (it is checked again at write)
+    if args.output:
+        check_output_target(args.output, "--output", allow_stdout=True)
+    if args.write_model:
+        check_output_target(args.write_model, "--write-model")
+        check_output_target(f"{args.write_model}.map.json", "--write-model")
     instance = read_instance(args.instance)
     target = 1.0 if args.target_lambda is None else args.target_lambda
     options = method_options(args, lambda: _auto_seeds(instance, target, args.budget))
@@ -113,23 +126,29 @@ def run(args: argparse.Namespace) -> int:
         instance, args.method, target_lambda=args.target_lambda, options=options
     )
     if args.output:
-        write_solution(solution, args.output)
+        write_solution(solution, args.output, option="--output", allow_stdout=True)
     if not args.quiet:
-        sessions = len(instance.sessions)
-        print(
-            f"instance  {instance.name} ({len(instance.applications)} applications, "
-            f"{sessions} sessions)"
-        )
-        print(f"method    {solution.method}")
-        if "status" in solution.statistics:
-            print("\n".join(_milp_lines(solution.statistics)))
-        print(f"relays    {report.relay_count}")
-        print(f"lambda    {report.lam:.4f} (target {solution.target_lambda:g})")
-        if report.traffic_satisfaction is not None:
-            print(f"traffic   {report.traffic_satisfaction:.1%} of demand (max-min fair)")
-        print(f"time      {solution.statistics['solve_seconds']:.3f} s")
-        print()
-        print(sessions_table(report))
-        if args.output:
-            print(f"\nsolution written to {args.output}")
+        _print_summary(instance, solution, report, args.output)
     return 0
+
+
+def _print_summary(instance, solution, report, output: str | None) -> None:
+    """The summary on standard output, or on standard error when the solution goes there."""
+    stream = sys.stderr if output == STDOUT else sys.stdout
+    sessions = len(instance.sessions)
+    lines = [
+        f"instance  {instance.name} ({len(instance.applications)} applications, "
+        f"{sessions} sessions)",
+        f"method    {solution.method}",
+    ]
+    if "status" in solution.statistics:
+        lines += _milp_lines(solution.statistics)
+    lines.append(f"relays    {report.relay_count}")
+    lines.append(f"lambda    {report.lam:.4f} (target {solution.target_lambda:g})")
+    if report.traffic_satisfaction is not None:
+        lines.append(f"traffic   {report.traffic_satisfaction:.1%} of demand (max-min fair)")
+    lines.append(f"time      {solution.statistics['solve_seconds']:.3f} s")
+    lines += ["", sessions_table(report)]
+    if output and output != STDOUT:
+        lines.append(f"\nsolution written to {output}")
+    print("\n".join(lines), file=stream)

@@ -184,6 +184,25 @@ def read_solution(path: str | os.PathLike[str]) -> Solution:
     return solution_from_document(read_json(path), source=Path(path).name)
 
 
-def write_solution(solution: Solution, path: str | os.PathLike[str]) -> None:
-    """Write a solution file atomically."""
-    atomic_write_text(path, dumps_json(solution_document(solution)))
+def write_solution(
+    solution: Solution,
+    path: str | os.PathLike[str],
+    *,
+    option: str = "",
+    allow_stdout: bool = False,
+) -> None:
+    """Write a solution file atomically (:func:`skyhaul_opt.fileio.atomic_write_text`).
+
+    Parameters
+    ----------
+    solution
+        The solution.
+    path
+        The file; ``"-"`` is standard output when ``allow_stdout``.
+    option
+        The option that named the file, for messages.
+    allow_stdout
+        Whether ``"-"`` means standard output.
+    """
+    text = dumps_json(solution_document(solution))
+    atomic_write_text(path, text, option=option, allow_stdout=allow_stdout)

@@ -175,9 +175,28 @@ def plan_document(plan: MigrationPlan) -> dict[str, Any]:
     }
 
 
-def write_plan(plan: MigrationPlan, path: str | os.PathLike[str]) -> None:
-    """Write a plan file atomically."""
-    atomic_write_text(path, dumps_json(plan_document(plan)))
+def write_plan(
+    plan: MigrationPlan,
+    path: str | os.PathLike[str],
+    *,
+    option: str = "",
+    allow_stdout: bool = False,
+) -> None:
+    """Write a plan file atomically (:func:`skyhaul_opt.fileio.atomic_write_text`).
+
+    Parameters
+    ----------
+    plan
+        The plan.
+    path
+        The file; ``"-"`` is standard output when ``allow_stdout``.
+    option
+        The option that named the file, for messages.
+    allow_stdout
+        Whether ``"-"`` means standard output.
+    """
+    text = dumps_json(plan_document(plan))
+    atomic_write_text(path, text, option=option, allow_stdout=allow_stdout)
 
 
 def read_plan(path: str | os.PathLike[str]) -> PlanFile:

@@ -287,12 +287,24 @@ def _manifest(instance, plan, file_format, options, times, missions, files, warn
     }
 
 
-def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path]:
-    """Write every mission file, then the manifest, each atomically; return the paths."""
+def check_export_folder(directory: str | os.PathLike[str]) -> Path:
+    """The export folder, refused with one line when it exists and is not a folder.
+
+    Commands call it before any work; :func:`write_export` calls it again.
+    """
     out = Path(directory)
     if out.exists() and not out.is_dir():
         raise InputError("<argument>", "--out", f"{out} exists and is not a folder")
-    out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path]:
+    """Write every mission file, then the manifest, each atomically; return the paths."""
+    out = check_export_folder(directory)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError("<argument>", "--out", f"cannot create {out}: {exc.strerror}") from None
     stale = sorted(
         p.name
         for suffix in SUFFIX.values()
