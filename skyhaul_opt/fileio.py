@@ -396,7 +396,9 @@ def _fsync_folder(folder: Path) -> None:
 
 
 @contextlib.contextmanager
-def atomic_path(target: str | os.PathLike[str], *, option: str = "") -> Iterator[Path]:
+def atomic_path(
+    target: str | os.PathLike[str], *, option: str = "", suffix: str = ""
+) -> Iterator[Path]:
     """Yield a temporary path beside ``target``; rename it over ``target`` on success.
 
     The rules are those of the module docstring. The temporary file is named
@@ -412,6 +414,10 @@ def atomic_path(target: str | os.PathLike[str], *, option: str = "") -> Iterator
         The file to write (``"-"`` is refused: use the wrappers' ``allow_stdout``).
     option
         The option that named it, for messages.
+    suffix
+        Appended to the temporary's name (``.<name>.<random>.tmp<suffix>``), for a writer that
+        can only infer its format from the name (HiGHS' ``writeModel``: ``".mps"``). Check
+        the target's extension before the work; this does not.
 
     Yields
     ------
@@ -431,7 +437,7 @@ def atomic_path(target: str | os.PathLike[str], *, option: str = "") -> Iterator
     mode = stat.S_IMODE(status.st_mode) if status is not None else 0o666 & ~current_umask()
     try:
         handle, name = tempfile.mkstemp(
-            prefix=f".{final.name[:_NAME_IN_TEMPORARY]}.", suffix=".tmp", dir=final.parent
+            prefix=f".{final.name[:_NAME_IN_TEMPORARY]}.", suffix=f".tmp{suffix}", dir=final.parent
         )
     except OSError as exc:
         problem = f"cannot write in folder {final.parent}: {_reason(exc)}"
@@ -502,6 +508,7 @@ def atomic_write_with(
     *,
     option: str = "",
     allow_stdout: bool = False,
+    suffix: str = "",
 ) -> None:
     """Call ``writer(temporary_path)`` and move the result over ``target`` atomically.
 
@@ -517,6 +524,8 @@ def atomic_write_with(
         The option that named the target, for messages.
     allow_stdout
         Whether ``"-"`` means standard output (otherwise it is refused).
+    suffix
+        Ending of the temporary file's name, as :func:`atomic_path`.
 
     Raises
     ------
@@ -525,12 +534,12 @@ def atomic_write_with(
     """
     if allow_stdout and os.fspath(target) == STDOUT:
         with tempfile.TemporaryDirectory(prefix="skyhaul-") as folder:
-            temporary = Path(folder) / "output"
+            temporary = Path(folder) / f"output{suffix}"
             writer(temporary)
             data = temporary.read_bytes()
         sys.stdout.flush()
         sys.stdout.buffer.write(data)
         sys.stdout.buffer.flush()
         return
-    with atomic_path(target, option=option) as temporary:
+    with atomic_path(target, option=option, suffix=suffix) as temporary:
         writer(temporary)

@@ -154,6 +154,13 @@ def test_the_temporary_file_does_not_carry_the_targets_suffix(tmp_path):
     assert (tmp_path / "map.png").exists() and not temporary.exists()
 
 
+def test_a_writer_that_needs_a_suffix_can_ask_for_one(tmp_path):
+    """suffix='.mps' ends the temporary's name with it (for writers that infer the format)."""
+    seen = []
+    atomic_write_with(tmp_path / "m.mps", seen.append, suffix=".mps")
+    assert seen[0].name.endswith(".tmp.mps") and (tmp_path / "m.mps").exists()
+
+
 def test_stdout_is_written_only_where_allowed(tmp_path, capsys, monkeypatch):
     """'-' is standard output with allow_stdout; otherwise one line, and no file named '-'."""
     monkeypatch.chdir(tmp_path)

@@ -61,9 +61,15 @@ class ProfileFile(ProfileSpec):
     @pydantic.field_validator("fit")
     @classmethod
     def _finite_numbers(cls, value: dict[str, Any] | None) -> dict[str, Any] | None:
-        for key, item in (value or {}).items():
+        stack: list[tuple[str, Any]] = list((value or {}).items())
+        while stack:
+            key, item = stack.pop()
             if isinstance(item, float) and not math.isfinite(item):
                 raise ValueError(f"{key} must be a finite number, got {show_value(item)}")
+            if isinstance(item, dict):
+                stack.extend((f"{key}.{k}", v) for k, v in item.items())
+            elif isinstance(item, list):
+                stack.extend((f"{key}[{i}]", v) for i, v in enumerate(item))
         return value
 
 
