@@ -133,8 +133,10 @@ def _resolve_profile(reference: Any, source: str, base_dir: Path) -> RadioProfil
         if not isinstance(name, str) or not name:
             raise InputError(source, f"{field}.file", "must be a file name")
         target = base_dir / name
-        if not target.is_file():
+        if not target.exists():
             raise InputError(source, f"{field}.file", f"no such profile file: {name}")
+        if target.is_dir():
+            raise InputError(source, f"{field}.file", f"is a directory, not a profile file: {name}")
         return read_profile(target)
     if isinstance(reference, dict):
         spec = validate(ProfileSpec, reference, source, prefix=(field,))

@@ -87,6 +87,10 @@ EXPECTED: dict[str, tuple[str, str]] = {
         'unknown radio profile "../paper/exp1-near"',
     ),
     "missing-profile-file.json": ("radio_profile.file", "no such profile file"),
+    "profile-file-is-a-directory.json": (
+        "radio_profile.file",
+        "is a directory, not a profile file",
+    ),
     "inline-profile-cap-below-threshold.json": (
         "radio_profile.cap_mbps",
         "must be above threshold_mbps",
