@@ -12,10 +12,12 @@ import sys
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
+from pathlib import Path
 
 import highspy
 import numpy as np
 
+from skyhaul_opt.fileio import atomic_write_with
 from skyhaul_opt.formulations.matrix_model import MatrixModel
 
 # HiGHS keeps one global thread scheduler, sized by the first run; a run asking for another
@@ -177,7 +179,13 @@ def solve_matrix_model(
         lp.col_names_, lp.row_names_ = names
     solver.passModel(lp)
     if write_to is not None:
-        solver.writeModel(str(write_to))
+        # HiGHS infers the format from the name, so the temporary file keeps the suffix
+        atomic_write_with(
+            write_to,
+            lambda temporary: solver.writeModel(str(temporary)),
+            option="--write-model",
+            suffix=Path(write_to).suffix,
+        )
     accepted = None
     if start is not None:
         solution = highspy.HighsSolution()
