@@ -120,7 +120,12 @@ def relax(hops: FirstHops, shortest: float, margin: float = 0.0) -> np.ndarray |
     with np.errstate(invalid="ignore"):
         disc = b * b - 4 * a * (d - hops.profile.cap)
         h_cap = np.where(disc > 0, (-b - np.sqrt(np.maximum(disc, 0))) / (2 * a), 0.0)
-    start = np.clip(np.maximum(low, h_cap), low, longest)
+    # with a positive linear term the capacity first grows with distance: below its peak a
+    # longer hop is better on both counts, so no optimum lies there either (and -C' < 0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # a micrometre past the peak, where -C' > 0 (at the peak itself log(-C') is -inf)
+        peak = np.where((b > 0) & (a < 0), -b / (2 * a) + 1e-6, 0.0) * np.ones_like(longest)
+    start = np.clip(np.maximum.reduce([low, h_cap, peak]), low, longest)
 
     def log_level(h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``log(w C^2 / (T h^2 S))`` with ``S = -C'``, and its derivative (negative)."""

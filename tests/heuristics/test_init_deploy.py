@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import json
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from skyhaul_opt.cli import main
 from skyhaul_opt.formulations.init_deploy_cvx import relax_cvx
 from skyhaul_opt.heuristics.init_deploy import FirstHops, relax, relaxed_hops
 
@@ -79,3 +82,28 @@ def test_the_binding_constraint_is_tight(profile):
     assert hops.share(hops.longest).sum() > 1
     h = relax(hops, 10.0)
     assert hops.share(h).sum() == pytest.approx(1.0, abs=1e-7)
+
+
+def test_a_capacity_that_first_grows_with_distance_leaks_no_warning(tmp_path, capsys):
+    """A capacity that first grows with distance leaks no RuntimeWarning to the user.
+
+    With a positive linear term the capacity peaks away from the UAV; the search starts just
+    past the peak. Before, ``log(-C')`` of the rising part reached the user as numpy warnings
+    (found by the fuzz harness: the fitted sample profile with ``d = 0.5``).
+    """
+    root = Path(__file__).resolve().parents[2]
+    fitted = tmp_path / "fitted.json"
+    csv = root / "instances" / "radios" / "wap60g-sample-measurements.csv"
+    assert main(["capacity", "fit", str(csv), "-o", str(fitted)]) == 0
+    profile = json.loads(fitted.read_text())
+    profile["coefficients"]["d"] = 0.5
+    fitted.write_text(json.dumps(profile))
+    instance = json.loads((root / "instances" / "paper" / "exp1-near.json").read_text())
+    instance["radio_profile"] = {"file": fitted.name}
+    (tmp_path / "i.json").write_text(json.dumps(instance))
+    capsys.readouterr()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for method in ("two-step", "air-part", "maxcap"):
+            assert main(["solve", str(tmp_path / "i.json"), "--method", method, "--quiet"]) == 0
+    assert capsys.readouterr().err == ""
