@@ -328,6 +328,12 @@ def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path
     return paths
 
 
+# A migration starts now or soon; these bounds only keep the barrier times (start + up to a
+# day of plan) inside what datetime can represent.
+FIRST_START_YEAR = 2000
+LAST_START_YEAR = 2200
+
+
 def parse_utc(text: str) -> dt.datetime:
     """An ISO 8601 UTC time (``2026-12-14T10:00:00Z``) as an aware datetime."""
     try:
@@ -338,6 +344,12 @@ def parse_utc(text: str) -> dt.datetime:
         ) from None
     if value.tzinfo is None or value.utcoffset() != dt.timedelta(0):
         raise InputError("<argument>", "--start-utc", f"must be in UTC (end with Z), got {text!r}")
+    if not FIRST_START_YEAR <= value.year <= LAST_START_YEAR:
+        raise InputError(
+            "<argument>",
+            "--start-utc",
+            f"must lie in the years {FIRST_START_YEAR}-{LAST_START_YEAR}, got {text!r}",
+        )
     return value
 
 

@@ -108,6 +108,8 @@ def test_export_of_an_initial_deployment(exp3_files, tmp_path):
         (["--home", "APP1=91,0,10"], "--home"),
         (["--home", "APP1"], "--home"),
         (["--margin", "0.5"], "margin"),
+        (["--start-utc", "9999-12-31T23:59:59Z"], "--start-utc"),
+        (["--start-utc", "0001-01-01T00:00:00Z"], "--start-utc"),
     ],
 )
 def test_bad_export_arguments_give_one_line_and_exit_2(exp3_files, tmp_path, extra, field):
