@@ -23,6 +23,7 @@ J. Wooldridge, *Introductory Econometrics*, section 8.4 (feasible GLS for hetero
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -104,6 +105,20 @@ def design_matrix(distance: np.ndarray, angle_deg: np.ndarray) -> np.ndarray:
     return np.column_stack([distance**2, u**2, u * distance, distance, u, np.ones_like(distance)])
 
 
+def _variance_slope(fitted: np.ndarray, residual: np.ndarray) -> float:
+    """Slope of ``log(residual^2)`` against ``log(fitted)``: how the noise grows with the mean.
+
+    When the fitted values hardly vary the regression is poorly conditioned; its slope is then
+    clipped like any other (to ``[0, 4]``) and only sets the weights, so numpy's RankWarning
+    says nothing the user can act on and is not shown.
+    """
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", np.exceptions.RankWarning)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            slope = np.polyfit(np.log(fitted), np.log(residual**2), 1)[0]
+    return float(slope) if np.isfinite(slope) else 0.0
+
+
 def fit_profile(
     data: Measurements,
     name: str = "fitted",
@@ -162,7 +177,7 @@ def fit_profile(
         fitted = np.maximum(x @ beta, 1e-6 * np.max(y))
         residual = y - fitted
         usable = inside & (np.abs(residual) > 0)
-        slope = np.polyfit(np.log(fitted[usable]), np.log(residual[usable] ** 2), 1)[0]
+        slope = _variance_slope(fitted[usable], residual[usable])
         power = float(np.clip(slope, 0.0, 4.0))
         weights = fitted**-power
         # Samples whose distribution the cap truncates are biased low: leave out those
