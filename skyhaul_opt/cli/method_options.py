@@ -16,7 +16,12 @@ from skyhaul_opt.formulations.highs_backend import SolverSettings
 
 GRID_DEFAULTS = GridParameters()
 
-# Ranges of the options (docs/formats.md); lengths up to MAX_LENGTH_M, as for positions.
+# Ranges of the options (docs/formats.md); lengths up to MAX_LENGTH_M, as for positions. Grid
+# spacings below these are no finer a discretization (sites closer than 10 cm, yaws closer than
+# a hundredth of a degree are the same site and yaw to a 60 GHz link); the work estimate
+# (skyhaul_opt/workload.py) then bounds what the spacings that remain would build.
+MIN_GRID_STEP_M = 0.1
+MIN_ANGLE_STEP_DEG = 0.01
 MAX_RELAYS = 10_000
 MAX_YAWS = 360
 MAX_THREADS = 256
@@ -33,11 +38,11 @@ def add_method_arguments(parser: argparse.ArgumentParser) -> None:
     )
     general.add_argument(
         "--yaw-step",
-        type=real(0.0, 360.0),
+        type=real(above=0.0, maximum=360.0),
         default=1.0,
-        help="spacing of the uniform part of the GS yaw search, deg, in [0, 360] (two-step,"
-        " air-part, maxcap; default 1; 0: no uniform part, only the alignments and the"
-        " midpoints between sector changes)",
+        help="spacing of the uniform part of the GS yaw search, deg, in (0, 360] (two-step,"
+        " air-part, maxcap; default 1; the alignments and the midpoints between sector"
+        " changes are always tried too)",
     )
     general.add_argument(
         "--no-refine",
@@ -54,19 +59,19 @@ def add_method_arguments(parser: argparse.ArgumentParser) -> None:
     grid.add_argument("--grid", choices=("polar", "square"), default=GRID_DEFAULTS.kind)
     grid.add_argument(
         "--ring-step",
-        type=real(above=0.0, maximum=MAX_LENGTH_M),
+        type=real(MIN_GRID_STEP_M, MAX_LENGTH_M),
         default=GRID_DEFAULTS.ring_step_m,
         help=f"polar ring spacing, m (default {GRID_DEFAULTS.ring_step_m:g})",
     )
     grid.add_argument(
         "--angle-step",
-        type=real(above=0.0, maximum=360.0),
+        type=real(MIN_ANGLE_STEP_DEG, 360.0),
         default=GRID_DEFAULTS.angle_step_deg,
         help=f"polar angular step, deg (default {GRID_DEFAULTS.angle_step_deg:g})",
     )
     grid.add_argument(
         "--square-step",
-        type=real(above=0.0, maximum=MAX_LENGTH_M),
+        type=real(MIN_GRID_STEP_M, MAX_LENGTH_M),
         default=GRID_DEFAULTS.square_step_m,
         help=f"square grid spacing, m (default {GRID_DEFAULTS.square_step_m:g})",
     )

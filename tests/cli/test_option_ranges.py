@@ -27,6 +27,8 @@ BAD_SOLVE_OPTIONS = [
     (["--target-lambda", "1.5"], "--target-lambda"),
     (["--yaw-step", "nan"], "--yaw-step"),
     (["--yaw-step", "-1"], "--yaw-step"),
+    (["--yaw-step", "0"], "--yaw-step"),
+    (["--yaw-step", "-0"], "--yaw-step"),
     (["--yaw-step", "1e308"], "--yaw-step"),
     (["--budget", "-1"], "--budget"),
     (["--budget", "9" * 5000], "--budget"),
@@ -40,6 +42,9 @@ BAD_SOLVE_OPTIONS = [
     (["--method", "milp", "--threads", "0"], "--threads"),
     (["--method", "milp", "--ring-step", "0"], "--ring-step"),
     (["--method", "milp", "--ring-step", "-inf"], "--ring-step"),
+    (["--method", "milp", "--ring-step", "1e-300"], "--ring-step"),
+    (["--method", "milp", "--grid", "square", "--square-step", "1e-300"], "--square-step"),
+    (["--method", "milp", "--angle-step", "1e-9"], "--angle-step"),
     (["--method", "milp", "--angle-step", "720"], "--angle-step"),
     (["--method", "milp", "--square-step", "nan"], "--square-step"),
     (["--method", "milp", "--segment-step", "-5"], "--segment-step"),
@@ -91,12 +96,6 @@ def test_bad_options_of_other_commands_exit_2_with_one_line(capsys, argv, option
         main(argv)
     assert stop.value.code == 2
     _one_line_naming(capsys, option)
-
-
-def test_yaw_step_zero_is_the_documented_candidates_only_search(capsys):
-    """``--yaw-step 0`` is valid: the GS yaw search keeps only alignments and midpoints."""
-    assert main(["solve", str(PAPER / "exp1-near.json"), "--yaw-step", "0", "--quiet"]) == 0
-    assert capsys.readouterr().err == ""
 
 
 def test_milp_budget_seeds_are_the_budget_heuristics_and_optimal_names_its_grid(tmp_path, capsys):
