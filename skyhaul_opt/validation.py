@@ -9,6 +9,7 @@ got -5``.
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Sequence
 from typing import Any, TypeVar
 
@@ -32,6 +33,41 @@ _TYPE_NAMES = {
     "model_type": "an object",
     "model_attributes_type": "an object",
 }
+
+
+def _non_finite_at(value: Any, path: str) -> str | None:
+    """Path of the first non-finite number inside a parsed JSON value, or ``None``."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return path
+    if isinstance(value, dict):
+        items = ((f"{path}.{k}" if path else str(k), v) for k, v in value.items())
+    elif isinstance(value, list):
+        items = ((f"{path}[{i}]", v) for i, v in enumerate(value))
+    else:
+        return None
+    for where, item in items:
+        found = _non_finite_at(item, where)
+        if found is not None:
+            return found
+    return None
+
+
+def finite_everywhere(value: Any) -> Any:
+    """Refuse a free-form JSON value (a record of parameters, statistics) holding NaN or infinity.
+
+    Typed fields reject non-finite numbers themselves; free-form ones (``dict[str, Any]``)
+    pass them through, so their models validate with this.
+
+    Raises
+    ------
+    ValueError
+        Naming the path inside the value, e.g. ``at exact_limit: must be a finite number``.
+    """
+    where = _non_finite_at(value, "")
+    if where is not None:
+        inside = f"at {where}: " if where else ""
+        raise ValueError(f"{inside}must be a finite number, not NaN or Infinity")
+    return value
 
 
 def json_type_name(value: Any) -> str:

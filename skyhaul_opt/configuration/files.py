@@ -33,7 +33,7 @@ from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
 from skyhaul_opt.geometry import degrees_exact
 from skyhaul_opt.instance.model import GS_ID
-from skyhaul_opt.validation import ID_PATTERN, validate
+from skyhaul_opt.validation import ID_PATTERN, finite_everywhere, validate
 
 _STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
 
@@ -84,6 +84,10 @@ class SolutionFile(pydantic.BaseModel):
     configuration: ConfigurationSpec
     metrics: dict[str, Any] = pydantic.Field(default_factory=dict)
     statistics: dict[str, Any] = pydantic.Field(default_factory=dict)
+
+    _finite_records = pydantic.field_validator("parameters", "metrics", "statistics")(
+        finite_everywhere
+    )
 
 
 def _pose(spec: PoseSpec) -> NodePose:

@@ -15,7 +15,7 @@ from skyhaul_opt import limits
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
 from skyhaul_opt.migration.plan import MigrationPlan
-from skyhaul_opt.validation import ID_PATTERN, validate
+from skyhaul_opt.validation import ID_PATTERN, finite_everywhere, validate
 
 _STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
 _TIME_TOLERANCE = 1e-6  # s
@@ -114,6 +114,10 @@ class PlanFile(pydantic.BaseModel):
     makespan_s: float = pydantic.Field(ge=0, le=limits.MAX_PLAN_TIME_S)
     safety: dict[str, Any]
     vehicles: list[VehicleSpec] = pydantic.Field(min_length=1)
+
+    _finite_records = pydantic.field_validator("parameters", "matching", "colouring", "safety")(
+        finite_everywhere
+    )
 
 
 def plan_document(plan: MigrationPlan) -> dict[str, Any]:

@@ -103,6 +103,19 @@ def test_a_bare_configuration_is_a_valid_file():
     assert configuration_document(solution.configuration)["routes"] == {"APP1": ["APP1", "GS"]}
 
 
+def test_non_finite_numbers_in_the_free_form_records_are_refused():
+    """NaN or Infinity inside parameters, metrics or statistics: one line naming the place."""
+    configuration = {
+        "ground_station": {"id": "GS", "x": 0, "y": 0},
+        "applications": [{"id": "APP1", "x": 0, "y": 150}],
+        "routes": {"APP1": ["APP1", "GS"]},
+    }
+    for record in ("parameters", "metrics", "statistics"):
+        document = {"configuration": configuration, record: {"a": [1.0, {"b": math.nan}]}}
+        with pytest.raises(InputError, match=rf"s.json: {record}: at a\[1\]\.b: must be a finite"):
+            solution_from_document(document, source="s.json")
+
+
 @pytest.mark.parametrize(
     ("mutate", "message"),
     [

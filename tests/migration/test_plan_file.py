@@ -56,6 +56,8 @@ REJECTED = {
     "yaw-1e308": "vehicles[1].yaw_end_deg",
     "start-beyond-100-km": "vehicles[0].start.x",
     "makespan-of-a-year": "makespan_s",
+    "nan-in-parameters": "parameters",
+    "infinity-in-safety": "safety",
 }
 
 
