@@ -20,10 +20,6 @@ NAME_SETS = [("R1", "R2"), ("RR1", "r1"), ("r2", "R3"), ("gs", "GS1")]
 GRID = GridParameters(
     ring_step_m=100, angle_step_deg=30, segment_step_m=50, corridor_m=20, yaw_count=2
 )
-STEINER_MST_PENDING = pytest.mark.xfail(
-    reason="heuristics/steiner_mst.py still names relays R{k}; its owner wires instance.naming",
-    strict=False,
-)
 
 
 def _instance(ids: tuple[str, str], radius: float = 500.0):
@@ -57,7 +53,7 @@ def _check(instance, solution, report):
         "two-step",
         "air-part",
         "maxcap",
-        pytest.param("steiner-mst", marks=STEINER_MST_PENDING),
+        "steiner-mst",
         "milp-steiner",
     ],
 )

@@ -35,6 +35,7 @@ from skyhaul_opt.heuristics.orient_all import orient_configuration
 from skyhaul_opt.heuristics.spacing import make_room
 from skyhaul_opt.heuristics.zigzag import chain_points, half_turn, hops_for_length
 from skyhaul_opt.instance.model import GS_ID, Instance
+from skyhaul_opt.instance.naming import relay_namer
 from skyhaul_opt.margins import safe_range
 from skyhaul_opt.verifier import verify
 
@@ -134,6 +135,7 @@ def solve_steiner_mst(instance: Instance, max_hop_m: float | None = None) -> Sol
 
     relays: list[tuple[str, float, float]] = []
     safety = instance.flight.safety_distance
+    relay_name = relay_namer(instance)
 
     def new_relay(point) -> str:
         # relays of edges that meet (at a hub or the GS) may fall closer than the safety
@@ -142,7 +144,7 @@ def solve_steiner_mst(instance: Instance, max_hop_m: float | None = None) -> Sol
         placed = np.vstack([points, np.array([r[1:] for r in relays]).reshape(-1, 2)])
         if np.min(np.hypot(*(placed - point).T)) < safety:
             point = make_room(point, placed, safety)
-        rid = f"R{len(relays) + 1}"
+        rid = relay_name(len(relays) + 1)
         relays.append((rid, float(point[0]), float(point[1])))
         return rid
 
