@@ -180,11 +180,23 @@ def plan_moves(
     cost = distances(np.array(sources).reshape(-1, 2), np.array(targets).reshape(-1, 2))
     matching = m2bm(cost, method)
 
+    taken = {GS_ID} | {
+        n.id
+        for configuration in (old, new)
+        if configuration is not None
+        for n in (*configuration.relays, *configuration.applications)
+    }
     moves: list[Move] = []
     for i, j in enumerate(matching.target):
         start_pose: NodePose | None = old_relays[i] if i < len(old_relays) else None
         end_pose: NodePose | None = new_relays[j] if j < len(new_relays) else None
-        vehicle = start_pose.id if start_pose is not None else f"new-{end_pose.id}"
+        if start_pose is not None:
+            vehicle = start_pose.id
+        else:  # a launched relay: new-<id>, prefixed again while that names another vehicle
+            vehicle = f"new-{end_pose.id}"
+            while vehicle in taken:
+                vehicle = f"new-{vehicle}"
+            taken.add(vehicle)
         moves.append(
             Move(
                 vehicle=vehicle,

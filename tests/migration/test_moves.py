@@ -150,3 +150,17 @@ def test_both_matching_methods_give_the_same_bottleneck_and_total(paper_instance
     assert paper.method == "paper" and threshold.method == "threshold"
     assert paper.matching.bottleneck == pytest.approx(threshold.matching.bottleneck)
     assert paper.matching.total == pytest.approx(threshold.matching.total)
+
+
+def test_a_launched_relay_is_never_named_like_an_application(paper_instances):
+    """An application called ``new-R1`` keeps its name; the relay launched for R1 gets another.
+
+    Launched relays are named ``new-<id>``; before, an application with that very name made
+    two vehicles of one id (and so one mission file for both).
+    """
+    instance = paper_instances["exp3-after"]
+    old = configuration([], apps=[("new-R1", 0.0, 360.0), ("APP2", 0.0, -100.0)])
+    new = configuration([(0.0, 180.0)], apps=[("new-R1", 0.0, 360.0), ("APP2", 0.0, -100.0)])
+    vehicles = [m.vehicle for m in plan_moves(instance, old, new).moves]
+    assert len(vehicles) == len(set(vehicles))
+    assert "new-new-R1" in vehicles and vehicles.count("new-R1") == 1
