@@ -5,17 +5,28 @@ options to a :class:`~skyhaul_opt.configuration.SolverOutput`. Methods that mini
 are verified at the target (default 1); methods with a fixed relay budget (which maximize
 ``lambda``) and demand-oblivious ones only need a valid, connected configuration (target 0)
 unless a target is given.
+
+Before any work, :func:`skyhaul_opt.solve.solve` runs each method's ``check``: it refuses, with
+one line and exit 2, what the method cannot take. The chain methods (two-step, air-part,
+maxcap, steiner-mst) need relays with at least 2 radios: a relay links its upstream and
+downstream neighbours on two radios whose boresights the zig-zag or straight chain aims at,
+while a one-radio relay would time-share one radio for both (docs/design-notes.md). The MILP
+computes any layout and takes one-radio relays; min-drone places no relay. Each method's work
+is estimated and bounded by :mod:`skyhaul_opt.workload` before it builds anything.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 from skyhaul_opt.configuration.model import SolverOutput
+from skyhaul_opt.errors import InputError
 from skyhaul_opt.heuristics.min_drone import solve_min_drone
 from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits, check_tree_method
 
 
 @dataclass(frozen=True)
@@ -35,12 +46,20 @@ class Method:
         MinDrone, or no regard for demands, as for Steiner-MST): it is then verified at target
         0 unless a target is given. Methods that take ``budget`` as an option do so only
         when it is set.
+    check
+        ``check(instance, options, limits)``: raises :class:`~skyhaul_opt.errors.InputError`
+        for an instance or option the method cannot take; cheap, run before any work.
+    bounded
+        Whether ``run`` takes ``limits=`` (:class:`~skyhaul_opt.workload.WorkLimits`) and
+        estimates its own work against them.
     """
 
     name: str
     summary: str
     run: Callable[..., SolverOutput]
     measures_lambda: bool = False
+    check: Callable[[Instance, dict[str, Any], WorkLimits], None] | None = None
+    bounded: bool = False
 
     def maximizes_lambda(self, options: dict[str, Any]) -> bool:
         """Whether this run measures ``lambda`` instead of reaching a target with fewest relays."""
@@ -51,44 +70,89 @@ class Method:
         return 0.0 if self.maximizes_lambda(options) else 1.0
 
 
+def needs_two_radio_relays(name: str) -> Callable[[Instance, dict[str, Any], WorkLimits], None]:
+    """The check of a chain method: relays with at least 2 radios."""
+
+    def check(instance: Instance, options: dict[str, Any], limits: WorkLimits) -> None:
+        count = instance.relay_radios.count
+        if count is not None and count < 2:
+            raise InputError(
+                instance.source,
+                "relays.radios",
+                f"{name} needs relays with at least 2 radios; use --method milp or min-drone",
+            )
+
+    return check
+
+
+def _check_steiner_mst(instance: Instance, options: dict[str, Any], limits: WorkLimits) -> None:
+    needs_two_radio_relays("steiner-mst")(instance, options, limits)
+    max_hop = options.get("max_hop_m")
+    if max_hop is not None:
+        if isinstance(max_hop, bool) or not (
+            isinstance(max_hop, int | float) and math.isfinite(max_hop) and max_hop > 0
+        ):
+            raise InputError(
+                "<argument>", "--max-hop", f"must be a finite number > 0, got {max_hop}"
+            )
+    else:
+        max_hop = float(instance.profile.max_range(instance.profile.threshold))
+    check_tree_method(instance, "steiner-mst", max_hop, limits)
+
+
 def _min_drone(instance: Instance, target_lambda: float) -> SolverOutput:
     return solve_min_drone(instance)
 
 
-def _two_step(instance: Instance, target_lambda: float, **options) -> SolverOutput:
+def _two_step(
+    instance: Instance, target_lambda: float, limits: WorkLimits = DEFAULT_LIMITS, **options
+) -> SolverOutput:
     from skyhaul_opt.heuristics.two_step import solve_two_step
 
-    return solve_two_step(instance, target_lambda, **options)
+    return solve_two_step(instance, target_lambda, limits=limits, **options)
 
 
-def _air_part(instance: Instance, target_lambda: float, **options) -> SolverOutput:
+def _air_part(
+    instance: Instance, target_lambda: float, limits: WorkLimits = DEFAULT_LIMITS, **options
+) -> SolverOutput:
     from skyhaul_opt.heuristics.two_step import solve_two_step
 
-    return solve_two_step(instance, target_lambda, contract=False, **options)
+    return solve_two_step(instance, target_lambda, contract=False, limits=limits, **options)
 
 
-def _maxcap(instance: Instance, target_lambda: float, **options) -> SolverOutput:
+def _maxcap(
+    instance: Instance, target_lambda: float, limits: WorkLimits = DEFAULT_LIMITS, **options
+) -> SolverOutput:
     from skyhaul_opt.heuristics.maxcap import solve_maxcap
 
-    return solve_maxcap(instance, target_lambda, **options)
+    return solve_maxcap(instance, target_lambda, limits=limits, **options)
 
 
-def _steiner_mst(instance: Instance, target_lambda: float, **options) -> SolverOutput:
+def _steiner_mst(
+    instance: Instance, target_lambda: float, limits: WorkLimits = DEFAULT_LIMITS, **options
+) -> SolverOutput:
     from skyhaul_opt.heuristics.steiner_mst import solve_steiner_mst
 
+    # its work is bounded by the relay estimate of the check; it has no time limit yet
+    options.pop("time_limit", None)
+    options.pop("progress", None)
     return solve_steiner_mst(instance, **options)
 
 
-def _milp(instance: Instance, target_lambda: float, **options) -> SolverOutput:
+def _milp(
+    instance: Instance, target_lambda: float, limits: WorkLimits = DEFAULT_LIMITS, **options
+) -> SolverOutput:
     from skyhaul_opt.formulations.milp import MilpOptions, solve_milp
 
-    return solve_milp(instance, target_lambda, MilpOptions(**options))
+    return solve_milp(instance, target_lambda, MilpOptions(**options, limits=limits))
 
 
-def _milp_steiner(instance: Instance, target_lambda: float, **options) -> SolverOutput:
+def _milp_steiner(
+    instance: Instance, target_lambda: float, limits: WorkLimits = DEFAULT_LIMITS, **options
+) -> SolverOutput:
     from skyhaul_opt.formulations.steiner import solve_milp_steiner
 
-    return solve_milp_steiner(instance, options.get("grid"), options.get("settings"))
+    return solve_milp_steiner(instance, options.get("grid"), options.get("settings"), limits=limits)
 
 
 METHODS: dict[str, Method] = {
@@ -98,18 +162,30 @@ METHODS: dict[str, Method] = {
             "two-step",
             "SkyHaul (the paper's Alg. 1): radial step, then angular contraction",
             _two_step,
+            check=needs_two_radio_relays("two-step"),
+            bounded=True,
         ),
-        Method("air-part", "the radial step alone (the paper's Air-Part baseline)", _air_part),
+        Method(
+            "air-part",
+            "the radial step alone (the paper's Air-Part baseline)",
+            _air_part,
+            check=needs_two_radio_relays("air-part"),
+            bounded=True,
+        ),
         Method(
             "maxcap",
             "one chain per session sized in isolation for full satisfaction (baseline)",
             _maxcap,
+            check=needs_two_radio_relays("maxcap"),
+            bounded=True,
         ),
         Method(
             "steiner-mst",
             "minimum spanning tree with relays on long edges; ignores demands (baseline)",
             _steiner_mst,
             measures_lambda=True,
+            check=_check_steiner_mst,
+            bounded=True,
         ),
         Method(
             "min-drone",
@@ -122,12 +198,14 @@ METHODS: dict[str, Method] = {
             "exact DCR on a grid of sites and yaws (Pyomo/HiGHS); min relays, or max lambda"
             " with --budget",
             _milp,
+            bounded=True,
         ),
         Method(
             "milp-steiner",
             "minimum Steiner points on the MILP grid, connectivity only (a bound)",
             _milp_steiner,
             measures_lambda=True,
+            bounded=True,
         ),
     )
 }

@@ -16,6 +16,7 @@ from skyhaul_opt.instance.feasibility import check_sessions_feasible
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.methods import METHODS, get_method
 from skyhaul_opt.verifier import VerificationReport, verify
+from skyhaul_opt.workload import WorkLimits, check_fleet
 
 
 def json_safe(value: Any) -> Any:
@@ -47,7 +48,10 @@ def solve(
         The satisfaction the configuration must reach; ``None`` takes the method's default
         (1 for minimum-relay methods, 0 for fixed-budget ones).
     options
-        Method options, passed to the solver as keyword arguments.
+        Method options, passed to the solver as keyword arguments. The work limits of
+        :class:`~skyhaul_opt.workload.WorkLimits` (``max_estimated_relays``,
+        ``max_yaw_candidates``, ``max_grid_points``, ``max_table_mib``) may be given here too;
+        the heuristics also take ``time_limit`` (seconds) and ``progress`` (a callable).
 
     Returns
     -------
@@ -58,8 +62,13 @@ def solve(
 
     Raises
     ------
+    InputError
+        For a method, option or instance value the method cannot take, or a run whose
+        estimated size exceeds a work limit (:class:`~skyhaul_opt.workload.WorkLimitError`);
+        all checked before any work.
     InfeasibleInstanceError
-        When a session is infeasible whatever the configuration (checked before solving).
+        When a session is infeasible whatever the configuration, or the chain bound exceeds
+        ``relays.max_fleet`` (checked before solving).
     NoSolutionError
         When the verifier rejects what the solver returned.
     """
@@ -67,12 +76,18 @@ def solve(
         known = ", ".join(sorted(METHODS))
         raise InputError("<argument>", "--method", f'unknown method "{method}" (known: {known})')
     entry = get_method(method)
-    options = options or {}
+    options = dict(options or {})
+    limits = WorkLimits.pop_from(options)
     target = entry.default_target(options) if target_lambda is None else target_lambda
     if not 0.0 <= target <= 1.0:
         raise InputError("<argument>", "--target-lambda", f"must lie in [0, 1], got {target}")
+    if entry.check is not None:
+        entry.check(instance, options, limits)
     check_sessions_feasible(instance)
+    check_fleet(instance, target)
     start = time.perf_counter()
+    if entry.bounded:
+        options["limits"] = limits
     output = entry.run(instance, target, **options)
     elapsed = time.perf_counter() - start
     report = verify(instance, output.configuration, target=target)

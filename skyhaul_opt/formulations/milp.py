@@ -6,6 +6,9 @@ best seed -> solve -> decode -> verify. If the verifier disagrees with the model
 loudly with :class:`~.decode.FormulationError`: that would be a formulation bug.
 
 Build, handoff and solve times are measured separately and recorded in the statistics.
+Before the grid is generated, and again before the tables are built, the run's size is
+estimated and refused beyond the work limits (:mod:`skyhaul_opt.workload`), so that a fine
+grid fails with one line instead of a ``MemoryError``.
 """
 
 from __future__ import annotations
@@ -26,6 +29,7 @@ from skyhaul_opt.formulations.tables import build_tables
 from skyhaul_opt.formulations.variant import Variant
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.verifier import verify
+from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits, check_grid, check_tables
 
 BUILD_PATHS = ("matrix", "pyomo")
 
@@ -59,6 +63,10 @@ class MilpOptions:
         very discretization (both proven lower bounds for the MILP, see
         :mod:`skyhaul_opt.bounds`) and add the larger as the row ``sum relays >= floor``, so
         that HiGHS proves optimality as soon as an incumbent meets it.
+    report
+        Called with progress lines (the model's size).
+    limits
+        Work limits on the grid and the tables, checked before they are built.
     """
 
     grid: GridParameters = field(default_factory=GridParameters)
@@ -72,12 +80,21 @@ class MilpOptions:
     relay_limit: int | None = None
     lower_bounds: bool = False
     report: Callable[[str], None] | None = field(default=None, compare=False)
+    limits: WorkLimits = field(default=DEFAULT_LIMITS, compare=False)
 
     def __post_init__(self) -> None:
         if self.build not in BUILD_PATHS:
             raise InputError("<argument>", "--build", f"must be matrix or pyomo, got {self.build}")
         if self.budget is not None and self.budget < 0:
             raise InputError("<argument>", "--budget", f"must be >= 0, got {self.budget}")
+        if self.relay_limit is not None and (
+            isinstance(self.relay_limit, bool)
+            or not isinstance(self.relay_limit, int)
+            or self.relay_limit < 0
+        ):
+            raise InputError(
+                "<argument>", "--relay-limit", f"must be an integer >= 0, got {self.relay_limit}"
+            )
         if self.write_model and Path(self.write_model).suffix.lower() not in (".mps", ".lp"):
             raise InputError("<argument>", "--write-model", "the file must end in .mps or .lp")
 
@@ -189,7 +206,10 @@ def solve_milp(
     relay_limit = min(limits) if limits else None
 
     begin = time.perf_counter()
+    check_grid(instance, "milp", options.grid, options.limits)
     grid = discretize(instance, options.grid, [s for s, _ in seeds])
+    site_yaws = max((len(y) for y in grid.site_yaws), default=0)
+    check_tables(instance, "milp", grid.sites, site_yaws, len(grid.gs_yaws), options.limits)
     tables = build_tables(instance, grid, variant.target, relay_limit)
     tables_seconds = time.perf_counter() - begin
     sizes = tables.sizes()

@@ -27,6 +27,7 @@ from skyhaul_opt.formulations.variant import ColumnLayout
 from skyhaul_opt.heuristics.orient_all import orient_configuration
 from skyhaul_opt.instance.model import GS_ID, Instance
 from skyhaul_opt.instance.naming import relay_namer
+from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits, check_grid, check_tables
 
 
 @dataclass
@@ -47,6 +48,7 @@ def grid_steiner(
     grid: GridParameters | None = None,
     settings: SolverSettings | None = None,
     discretization: Discretization | None = None,
+    limits: WorkLimits = DEFAULT_LIMITS,
 ) -> SteinerResult:
     """Solve the connectivity-only relay placement on the grid.
 
@@ -60,6 +62,8 @@ def grid_steiner(
         Solver limits.
     discretization
         Use these sites instead of generating them from ``grid``.
+    limits
+        Work limits on the grid and the distance table, checked before they are built.
 
     Returns
     -------
@@ -68,7 +72,9 @@ def grid_steiner(
     """
     begin = time.perf_counter()
     if discretization is None:
+        check_grid(instance, "milp-steiner", grid or GridParameters(), limits)
         discretization = discretize(instance, grid or GridParameters())
+    check_tables(instance, "milp-steiner", discretization.sites, 1, 1, limits)
     sites = discretization.sites
     apps = instance.app_positions
     positions = np.vstack([[0.0, 0.0], apps, sites])
@@ -165,6 +171,7 @@ def solve_milp_steiner(
     instance: Instance,
     grid: GridParameters | None = None,
     settings: SolverSettings | None = None,
+    limits: WorkLimits = DEFAULT_LIMITS,
 ) -> SolverOutput:
     """``--method milp-steiner``: the grid Steiner optimum, oriented by Solve_Orient.
 
@@ -173,7 +180,7 @@ def solve_milp_steiner(
     NoSolutionError
         When no Steiner solution was found on the grid.
     """
-    result = grid_steiner(instance, grid, settings)
+    result = grid_steiner(instance, grid, settings, limits=limits)
     if result.relays is None:
         raise NoSolutionError(f"{instance.source}: milp-steiner: {result.status} on this grid")
     name = relay_namer(instance)

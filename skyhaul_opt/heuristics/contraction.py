@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize
 
+from skyhaul_opt.heuristics.clock import RunClock
 from skyhaul_opt.heuristics.neighbourhood import best_lambda_on_grid
 from skyhaul_opt.heuristics.solve_orient import orientation_lambda, solve_orient
 from skyhaul_opt.heuristics.working import Working
@@ -56,6 +57,7 @@ class ContractionStats:
     contractions: int = 0
     refined: int = 0
     screened: int = 0
+    stopped: bool = False
 
 
 def disc_vertices(centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
@@ -103,7 +105,12 @@ class Contractor:
     """Runs the contraction loop on a working configuration."""
 
     def __init__(
-        self, working: Working, target: float, sector_of_app: dict[str, int], refine: bool = True
+        self,
+        working: Working,
+        target: float,
+        sector_of_app: dict[str, int],
+        refine: bool = True,
+        clock: RunClock | None = None,
     ) -> None:
         self.working = working
         self.instance = working.instance
@@ -112,6 +119,7 @@ class Contractor:
         self.refine = refine
         self.stats = ContractionStats()
         self.failed: set[frozenset[str]] = set()
+        self.clock = clock or RunClock()
 
     def sectors(self, relay: str) -> set[int]:
         """GS sectors of the applications whose sessions use a relay."""
@@ -119,9 +127,13 @@ class Contractor:
         return {self.sector_of_app[w.app_of[s]] for s in w.sessions_through(relay)}
 
     def run(self, groups: list[set[int]]) -> None:
-        """Contract within each group of sectors in turn."""
+        """Contract within each group of sectors in turn (until the clock's time limit).
+
+        Every accepted contraction leaves a verified configuration, so stopping between two
+        tries keeps a valid one.
+        """
         for group in groups:
-            while self._one_pass(group):
+            while not self.stats.stopped and self._one_pass(group):
                 pass
 
     def _one_pass(self, group: set[int]) -> bool:
@@ -136,6 +148,14 @@ class Contractor:
             pairs.append((gap, i, j))
         empty = self._empty_regions(relays)
         for _, i, j in sorted(pairs):
+            if self.clock.expired():
+                self.stats.stopped = True
+                return False
+            if self.clock.due():
+                self.clock.report(
+                    f"contraction: {len(w.relays)} relays, {self.stats.contractions}"
+                    f" contractions, {self.stats.pairs_tried} pairs tried"
+                )
             self.stats.pairs_tried += 1
             if (i, j) in empty or (j, i) in empty:
                 self.stats.screened += 1
@@ -351,6 +371,7 @@ def angular_step(
     sector_of_app: dict[str, int],
     sector_count: int,
     refine: bool = True,
+    clock: RunClock | None = None,
 ) -> tuple[Working, ContractionStats]:
     """Contract within each sector, then within each pair of adjacent sectors.
 
@@ -366,13 +387,16 @@ def angular_step(
         Number of GS radios (1 for an unlimited GS).
     refine
         Also try the best point of a contraction region (beyond the paper).
+    clock
+        Time limit and progress lines; at the limit the step stops with the configuration
+        it has (every accepted contraction was verified), ``stats.stopped`` set.
 
     Returns
     -------
     tuple
         The contracted configuration and statistics.
     """
-    contractor = Contractor(working, target, sector_of_app, refine)
+    contractor = Contractor(working, target, sector_of_app, refine, clock)
     used = sorted(set(sector_of_app.values()))
     groups = [{m} for m in used]
     if sector_count > 1:

@@ -15,21 +15,27 @@ takes Init_Deploy's split, and when that yaw gives no verified configuration the
 of the radial step is used, so that MaxCap reaches ``lambda = 1`` wherever Air-Part does.
 No relay is shared between sessions. With an unlimited GS every session has its own GS radio
 and MaxCap coincides with Air-Part.
+
+Like two-step, the run's size is estimated and refused beyond the work limits before any
+work, and the yaw search stops at ``time_limit`` with the best verified configuration.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
 from skyhaul_opt.configuration.model import SolverOutput
 from skyhaul_opt.errors import NoSolutionError
+from skyhaul_opt.heuristics.clock import STOPPED, RunClock
 from skyhaul_opt.heuristics.radial import realize, sectors_at, yaw_candidates
 from skyhaul_opt.heuristics.sector_planner import ChainPlan, SectorPlanner
 from skyhaul_opt.heuristics.solve_orient import solve_orient
 from skyhaul_opt.heuristics.zigzag import half_turn
 from skyhaul_opt.instance.model import Application, Instance
+from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits, check_chain_method
 
 SHORT_M = 50.0
 
@@ -40,7 +46,12 @@ def _proportional(sector: SectorPlanner) -> list[ChainPlan] | None:
     shortest = max(sector.instance.flight.safety_distance, 1.0)
     plans = []
     for k, app in enumerate(sector.apps):
-        plan = ChainPlan(1, sector.side(app))
+        # fewer hops cannot have a first hop within reach of the sector's demand
+        reach = float(sector.instance.profile.max_range(total))
+        if not (math.isfinite(reach) and reach > 0):
+            return None
+        start = max(1, math.ceil(min(app.radius / reach, 1e15) * (1 - 1e-9)) - 1)
+        plan = ChainPlan(start, sector.side(app))
         limit = max(2, math.ceil(app.radius / shortest))
         while True:
             length, alpha = sector.first_hop(app, plan)
@@ -95,31 +106,67 @@ def capacity_yaw(instance: Instance) -> float:
 
 
 def solve_maxcap(
-    instance: Instance, target_lambda: float = 1.0, yaw_step_deg: float = 1.0
+    instance: Instance,
+    target_lambda: float = 1.0,
+    yaw_step_deg: float = 1.0,
+    time_limit: float | None = None,
+    progress: Callable[[str], None] | None = None,
+    limits: WorkLimits = DEFAULT_LIMITS,
 ) -> SolverOutput:
     """Run the MaxCap baseline.
+
+    Parameters
+    ----------
+    instance
+        The instance.
+    target_lambda
+        The satisfaction every session must reach.
+    yaw_step_deg
+        Spacing of the uniform part of the GS yaw search (when the capacity yaw fails).
+    time_limit
+        Seconds; the yaw search stops at the limit with the best verified configuration.
+    progress
+        Called with a short line every few seconds on long runs.
+    limits
+        Work limits checked before any work.
 
     Raises
     ------
     NoSolutionError
-        When no GS yaw gives a verified configuration.
+        When no GS yaw gives a verified configuration (in the time allowed).
+    WorkLimitError
+        When the run's estimated size exceeds ``limits``.
     """
+    turn = half_turn(instance.relay_radios)
+    check_chain_method(instance, "maxcap", target_lambda, yaw_step_deg, turn, limits)
+    clock = RunClock(time_limit, progress)
+    parameters = {"yaw_step_deg": yaw_step_deg, "time_limit": time_limit}
     first = capacity_yaw(instance)
     plans = maxcap_plans(instance, first, target_lambda)
     realized = None if plans is None else realize(instance, first, plans, target_lambda)
     if realized is not None:
         statistics = {"gs_yaw_deg": math.degrees(first), "gs_yaw_searched": False}
-        return SolverOutput(realized[0], {"yaw_step_deg": yaw_step_deg}, statistics)
+        return SolverOutput(realized[0], parameters, statistics)
     # the capacity-oriented yaw cannot serve every sector: take the best yaw of the search
     best = None
-    for yaw in (float(y) for y in yaw_candidates(instance, yaw_step_deg)):
+    yaws = [float(y) for y in yaw_candidates(instance, yaw_step_deg)]
+    for k, yaw in enumerate(yaws):
+        if best is not None and clock.expired():
+            break
+        if clock.due():
+            found = "none yet" if best is None else f"{best[0].relay_count} relays"
+            clock.report(f"maxcap: GS yaw {k}/{len(yaws)}, best {found}")
         plans = maxcap_plans(instance, yaw, target_lambda)
         realized = None if plans is None else realize(instance, yaw, plans, target_lambda)
         if realized is not None and (best is None or realized[0].relay_count < best[0].relay_count):
             best = (realized[0], yaw)
     if best is not None:
         statistics = {"gs_yaw_deg": math.degrees(best[1]), "gs_yaw_searched": True}
-        return SolverOutput(best[0], {"yaw_step_deg": yaw_step_deg}, statistics)
+        if clock.stopped:
+            statistics["stopped"] = STOPPED
+        return SolverOutput(best[0], parameters, statistics)
+    within = f" within the time limit of {time_limit:g} s" if clock.stopped else ""
     raise NoSolutionError(
-        f"{instance.source}: maxcap: no GS yaw gives chains that reach lambda {target_lambda:g}"
+        f"{instance.source}: maxcap: no GS yaw gives chains that reach lambda"
+        f" {target_lambda:g}{within}"
     )

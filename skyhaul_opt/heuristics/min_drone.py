@@ -56,14 +56,16 @@ def solve_min_drone(instance: Instance) -> SolverOutput:
         Solve_Orient objective at the GS (``min_m lambda_m``, not capped at 1).
     """
     loads = np.array([instance.app_load(a.id) for a in instance.applications])
-    orientation = solve_orient(
-        (0.0, 0.0),
-        instance.ground_station,
-        instance.app_positions,
-        np.zeros(len(instance.applications)),
-        loads,
-        instance.profile,
-    )
+    # applications far out of range overflow the capacity polynomial to -inf: no link, as meant
+    with np.errstate(over="ignore", invalid="ignore"):
+        orientation = solve_orient(
+            (0.0, 0.0),
+            instance.ground_station,
+            instance.app_positions,
+            np.zeros(len(instance.applications)),
+            loads,
+            instance.profile,
+        )
     configuration = Configuration.with_paths(
         default_ground_station(orientation.yaw),
         [],

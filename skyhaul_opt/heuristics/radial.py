@@ -26,6 +26,7 @@ import numpy as np
 
 from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
 from skyhaul_opt.geometry import TWO_PI, sector_boundaries, serving_radio
+from skyhaul_opt.heuristics.clock import STOPPED, RunClock
 from skyhaul_opt.heuristics.sector_planner import ChainPlan, SectorPlanner
 from skyhaul_opt.heuristics.spacing import make_room
 from skyhaul_opt.heuristics.zigzag import (
@@ -50,6 +51,7 @@ class RadialResult:
     sector: dict[str, int]
     lam: float
     candidates: int
+    stopped: str | None = None
 
     @property
     def relays(self) -> int:
@@ -95,10 +97,12 @@ def relays_lower_bound(instance: Instance, yaw: float, target: float) -> int:
         radio = sector[app.id]
         boresight = None if radio < 0 else yaw + float(layout.offsets_array[radio])
         planner = SectorPlanner(instance, [app], boresight, target, delta)
-        if not np.isfinite(planner.reach[0]):
+        reach = float(planner.reach[0])
+        if not (math.isfinite(reach) and reach > 0):
             return 10**9
         side = planner.side(app)
-        hops = 1
+        # no chain of fewer hops has a first hop within reach (each hop is >= r / hops)
+        hops = max(1, math.ceil(min(app.radius / reach, 1e15) * (1 - 1e-9)) - 1)
         limit = max(2, math.ceil(app.radius / max(instance.flight.safety_distance, 1.0)))
         while hops <= limit:
             plan = ChainPlan(hops, side)
@@ -259,7 +263,12 @@ def realize(instance: Instance, yaw: float, plans: dict[str, ChainPlan], target:
     return None
 
 
-def radial_step(instance: Instance, target: float = 1.0, yaw_step_deg: float = 1.0):
+def radial_step(
+    instance: Instance,
+    target: float = 1.0,
+    yaw_step_deg: float = 1.0,
+    clock: RunClock | None = None,
+):
     """Run the radial step.
 
     Parameters
@@ -270,19 +279,36 @@ def radial_step(instance: Instance, target: float = 1.0, yaw_step_deg: float = 1
         The satisfaction every session must reach.
     yaw_step_deg
         Spacing of the uniform part of the GS yaw search (degrees).
+    clock
+        Time limit and progress lines. At the limit the search stops and keeps the best
+        yaw verified so far (``stopped`` is then set); while none is verified it goes on.
 
     Returns
     -------
     RadialResult or None
-        ``None`` when no GS yaw gives a verified configuration.
+        ``None`` when no GS yaw gives a verified configuration (in the time allowed).
     """
+    clock = clock or RunClock()
     yaws = [float(y) for y in yaw_candidates(instance, yaw_step_deg)]
-    order = sorted((relays_lower_bound(instance, y, target), y) for y in yaws)
+    bounds = []
+    for k, yaw in enumerate(yaws):
+        if clock.expired():
+            break
+        bounds.append((relays_lower_bound(instance, yaw, target), yaw))
+        if clock.due():
+            clock.report(f"radial: relay bounds of GS yaws {k + 1}/{len(yaws)}")
+    # yaws left without a bound at the time limit follow, tried only while none has worked
+    order = sorted(bounds) + [(-1, yaw) for yaw in yaws[len(bounds) :]]
     best = None
     evaluated = 0
     for bound, yaw in order:
         if best is not None and bound > best[0]:
             break  # no later yaw can use fewer relays than the best one found
+        if best is not None and clock.expired():
+            break
+        if clock.due():
+            found = "none yet" if best is None else f"{best[0]} relays"
+            clock.report(f"radial: GS yaw {evaluated}/{len(order)} planned, best {found}")
         planned = plan_at(instance, yaw, target)
         evaluated += 1
         if planned is None:
@@ -308,4 +334,5 @@ def radial_step(instance: Instance, target: float = 1.0, yaw_step_deg: float = 1
     if best is None:
         return None
     _, _, configuration, yaw, plans, sector, lam = best
-    return RadialResult(configuration, yaw, plans, sector, lam, evaluated)
+    stopped = STOPPED if clock.stopped else None
+    return RadialResult(configuration, yaw, plans, sector, lam, evaluated, stopped)

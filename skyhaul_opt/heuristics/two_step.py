@@ -5,6 +5,13 @@
 budget both maximize ``lambda`` instead: a bisection on the target ``lambda`` keeps the
 highest one whose configuration fits the budget.
 
+Before any work the run's size is estimated (:func:`skyhaul_opt.workload.check_chain_method`:
+relays from the chain bound, GS yaw candidates) and refused beyond its limits. With a
+``time_limit`` the yaw search, the contraction loop and the bisection stop at the limit and
+return the best verified configuration found so far, with ``statistics["stopped"] = "time
+limit"`` (the limit is soft until a first configuration is verified: the yaw search goes on
+until one is); ``progress`` receives a short line every few seconds.
+
 References
 ----------
 R. K. Sheshadri et al., "SkyHaul", Alg. 1 "Joint Deployment, Connectivity and Routing", and
@@ -18,10 +25,13 @@ from collections.abc import Callable
 
 from skyhaul_opt.configuration.model import Configuration, SolverOutput
 from skyhaul_opt.errors import NoSolutionError
+from skyhaul_opt.heuristics.clock import STOPPED, RunClock
 from skyhaul_opt.heuristics.contraction import angular_step
 from skyhaul_opt.heuristics.radial import radial_step
 from skyhaul_opt.heuristics.working import Working
+from skyhaul_opt.heuristics.zigzag import half_turn
 from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits, check_chain_method
 
 BUDGET_TOLERANCE = 1e-3
 
@@ -33,10 +43,12 @@ def _two_step(
     contract: bool,
     refine: bool,
     enough: int | None = None,
+    clock: RunClock | None = None,
 ) -> tuple[Configuration, dict] | None:
     """Radial then (unless it already uses at most ``enough`` relays) angular."""
+    clock = clock or RunClock()
     begin = time.perf_counter()
-    radial = radial_step(instance, target, yaw_step_deg)
+    radial = radial_step(instance, target, yaw_step_deg, clock)
     if radial is None:
         return None
     statistics = {
@@ -44,12 +56,14 @@ def _two_step(
         "radial_seconds": time.perf_counter() - begin,
         "gs_yaw_candidates": radial.candidates,
     }
+    if radial.stopped:
+        statistics["stopped"] = radial.stopped
     configuration = radial.configuration
-    if contract and (enough is None or radial.relays > enough):
+    if contract and (enough is None or radial.relays > enough) and not clock.expired():
         begin = time.perf_counter()
         count = instance.ground_station.count or 1
         working, stats = angular_step(
-            Working(instance, configuration), target, radial.sector, count, refine
+            Working(instance, configuration), target, radial.sector, count, refine, clock
         )
         configuration = working.configuration()
         statistics.update(
@@ -60,17 +74,23 @@ def _two_step(
             candidates_tried=stats.candidates_tried,
             refined_contractions=stats.refined,
         )
+    if clock.stopped:
+        statistics["stopped"] = STOPPED
     return configuration, statistics
 
 
-def _with_budget(instance: Instance, budget: int, run: Callable) -> tuple[Configuration, dict]:
+def _with_budget(
+    instance: Instance, budget: int, run: Callable, clock: RunClock
+) -> tuple[Configuration, dict]:
     """The highest target lambda whose configuration uses at most ``budget`` relays."""
     best = None
     low, high = 0.0, 1.0
     found = run(1.0)
     if found is not None and found[0].relay_count <= budget:
         return found[0], {**found[1], "budget_lambda": 1.0}
-    while high - low > BUDGET_TOLERANCE:
+    while high - low > BUDGET_TOLERANCE and not (best is not None and clock.expired()):
+        if clock.due():
+            clock.report(f"budget: lambda in [{low:.3f}, {high:.3f}]")
         middle = 0.5 * (low + high)
         found = run(middle)
         if found is not None and found[0].relay_count <= budget:
@@ -78,9 +98,13 @@ def _with_budget(instance: Instance, budget: int, run: Callable) -> tuple[Config
         else:
             high = middle
     if best is None:
+        within = " within the time limit" if clock.stopped else ""
         raise NoSolutionError(
-            f"{instance.source}: no configuration with at most {budget} relays carries traffic"
+            f"{instance.source}: no configuration with at most {budget} relays carries"
+            f" traffic{within}"
         )
+    if clock.stopped:
+        best[1]["stopped"] = STOPPED
     return best
 
 
@@ -91,6 +115,9 @@ def solve_two_step(
     yaw_step_deg: float = 1.0,
     contract: bool = True,
     refine: bool = True,
+    time_limit: float | None = None,
+    progress: Callable[[str], None] | None = None,
+    limits: WorkLimits = DEFAULT_LIMITS,
 ) -> SolverOutput:
     """Run SkyHaul's two-step heuristic (or, with ``contract=False``, Air-Part).
 
@@ -108,6 +135,13 @@ def solve_two_step(
         Run the angular step (``False`` gives Air-Part).
     refine
         Let the angular step also try the best point of a contraction region.
+    time_limit
+        Seconds; at the limit the best verified configuration so far is returned (``None``:
+        no limit).
+    progress
+        Called with a short line every few seconds on long runs (``None``: silent).
+    limits
+        Work limits checked before any work.
 
     Returns
     -------
@@ -117,27 +151,37 @@ def solve_two_step(
     Raises
     ------
     NoSolutionError
-        When no GS yaw gives a configuration that the verifier accepts.
+        When no GS yaw gives a configuration that the verifier accepts (in the time allowed).
+    WorkLimitError
+        When the run's estimated size exceeds ``limits``.
     """
+    name = "two-step" if contract else "air-part"
+    turn = half_turn(instance.relay_radios)
+    # a budget run starts with target 1, its largest
+    check_target = 1.0 if budget is not None else target_lambda
+    check_chain_method(instance, name, check_target, yaw_step_deg, turn, limits)
+    clock = RunClock(time_limit, progress)
     parameters = {
         "yaw_step_deg": yaw_step_deg,
         "contract": contract,
         "refine": refine,
         "budget": budget,
+        "time_limit": time_limit,
     }
 
     def run(target: float):
         # with a budget, a radial configuration that already fits needs no contraction
-        return _two_step(instance, target, yaw_step_deg, contract, refine, budget)
+        return _two_step(instance, target, yaw_step_deg, contract, refine, budget, clock)
 
     if budget is not None:
-        configuration, statistics = _with_budget(instance, budget, run)
+        configuration, statistics = _with_budget(instance, budget, run, clock)
         return SolverOutput(configuration, parameters, statistics)
     found = run(target_lambda)
     if found is None:
-        name = "two-step" if contract else "air-part"
+        within = f" within the time limit of {time_limit:g} s" if clock.stopped else ""
         raise NoSolutionError(
-            f"{instance.source}: {name}: no GS yaw gives chains that reach lambda {target_lambda:g}"
+            f"{instance.source}: {name}: no GS yaw gives chains that reach lambda"
+            f" {target_lambda:g}{within}"
         )
     configuration, statistics = found
     return SolverOutput(configuration, parameters, statistics)
