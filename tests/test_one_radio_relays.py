@@ -1,0 +1,62 @@
+"""One-radio relays (``relays.radios: 1``, which the schema accepts): who takes them, who refuses.
+
+Before the method-level check every relay method crashed on them with a ``ValueError`` from
+the zig-zag builder. Now the chain methods refuse them with one line before any work, and the
+MILP, whose tables compute any radio layout, solves with them (docs/design-notes.md).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.formulations.grid import GridParameters
+from skyhaul_opt.instance import instance_from_document
+from skyhaul_opt.solve import solve
+from skyhaul_opt.verifier import verify
+
+CHAIN_METHODS = ("two-step", "air-part", "maxcap", "steiner-mst")
+
+
+def _instance(b_position=(0.0, 170.0)):
+    """A one-radio GS: A on its boresight, B (by default) 90 deg off, out of direct reach."""
+    return instance_from_document(
+        {
+            "name": "one-radio",
+            "radio_profile": "wap60g-paper",
+            "ground_station": {"radios": 1},
+            "relays": {"radios": 1},
+            "applications": [
+                {"id": "A", "x": 200.0, "y": 0.0, "demand_mbps": 100},
+                {"id": "B", "x": b_position[0], "y": b_position[1], "demand_mbps": 100},
+            ],
+        }
+    )
+
+
+@pytest.mark.parametrize("method", CHAIN_METHODS)
+def test_chain_methods_refuse_one_radio_relays_with_one_line(method):
+    """The refusal names the field and the methods that can take the instance, exit 2."""
+    with pytest.raises(InputError) as caught:
+        solve(_instance(), method, options={"budget": 2} if method == "air-part" else None)
+    assert str(caught.value) == (
+        f"<document>: relays.radios: {method} needs relays with at least 2 radios;"
+        " use --method milp or min-drone"
+    )
+    assert caught.value.exit_code == 2
+
+
+def test_the_milp_serves_a_session_through_a_one_radio_relay():
+    """The MILP finds a verified configuration whose relay time-shares its single radio."""
+    instance = _instance()
+    grid = GridParameters(ring_step_m=50, angle_step_deg=15, yaw_count=6, corridor_m=60)
+    solution, report = solve(instance, "milp", options={"grid": grid})
+    assert solution.configuration.relay_count == 1
+    assert report.feasible and report.lam == pytest.approx(1.0)
+    assert verify(instance, solution.configuration, target=1.0).feasible
+
+
+def test_min_drone_takes_one_radio_relays_it_does_not_use():
+    """min-drone places no relay, so the relay layout does not matter to it."""
+    solution, _ = solve(_instance(b_position=(150.0, 25.0)), "min-drone")
+    assert solution.configuration.relay_count == 0
