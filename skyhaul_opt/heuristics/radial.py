@@ -36,6 +36,7 @@ from skyhaul_opt.heuristics.zigzag import (
 )
 from skyhaul_opt.instance.model import GS_ID, Application, Instance
 from skyhaul_opt.instance.naming import relay_namer
+from skyhaul_opt.margins import keeps_margins, off_crossings
 from skyhaul_opt.verifier import verify
 
 MAX_REPAIRS = 12
@@ -80,7 +81,8 @@ def yaw_candidates(instance: Instance, step_deg: float) -> np.ndarray:
     changes = np.unique(np.mod(bearings[:, None] - boundaries[None, :], period).ravel())
     middles = 0.5 * (changes + np.append(changes[1:], changes[0] + period))
     grid = np.arange(0.0, period, math.radians(step_deg)) if step_deg > 0 else np.zeros(0)
-    return np.unique(np.round(np.concatenate([aligned, middles, grid]) % period, 12))
+    found = np.unique(np.round(np.concatenate([aligned, middles, grid]) % period, 12))
+    return off_crossings(found, changes, period)  # no GS yaw on a sector edge (margins.py)
 
 
 def relays_lower_bound(instance: Instance, yaw: float, target: float) -> int:
@@ -317,7 +319,7 @@ def radial_step(
         if best is not None and sum(p.relays for p in plans.values()) > best[0]:
             continue
         realized = realize(instance, yaw, plans, target)
-        if realized is None:
+        if realized is None or not keeps_margins(instance, realized[0]):
             continue
         configuration, final_plans, report = realized
         key = (configuration.relay_count, -report.lam, yaw)
