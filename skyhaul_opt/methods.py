@@ -17,6 +17,7 @@ is estimated and bounded by :mod:`skyhaul_opt.workload` before it builds anythin
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -100,7 +101,13 @@ def _check_steiner_mst(instance: Instance, options: dict[str, Any], limits: Work
     check_tree_method(instance, "steiner-mst", max_hop, limits)
 
 
-def _min_drone(instance: Instance, target_lambda: float) -> SolverOutput:
+def _min_drone(
+    instance: Instance,
+    target_lambda: float,
+    time_limit: float | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> SolverOutput:
+    # one Solve_Orient at the GS: nothing long to limit or report
     return solve_min_drone(instance)
 
 
@@ -144,7 +151,21 @@ def _milp(
 ) -> SolverOutput:
     from skyhaul_opt.formulations.milp import MilpOptions, solve_milp
 
+    _solver_limits(options)
     return solve_milp(instance, target_lambda, MilpOptions(**options, limits=limits))
+
+
+def _solver_limits(options: dict[str, Any]) -> None:
+    """Fold the heuristics' ``time_limit`` and ``progress`` into the MILP's own options."""
+    from skyhaul_opt.formulations.highs_backend import SolverSettings
+
+    time_limit = options.pop("time_limit", None)
+    progress = options.pop("progress", None)
+    if time_limit is not None:
+        settings = options.get("settings") or SolverSettings()
+        options["settings"] = dataclasses.replace(settings, time_limit=time_limit)
+    if progress is not None and options.get("report") is None:
+        options["report"] = progress
 
 
 def _milp_steiner(
@@ -152,6 +173,7 @@ def _milp_steiner(
 ) -> SolverOutput:
     from skyhaul_opt.formulations.steiner import solve_milp_steiner
 
+    _solver_limits(options)
     return solve_milp_steiner(instance, options.get("grid"), options.get("settings"), limits=limits)
 
 
