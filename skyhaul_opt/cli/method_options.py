@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -13,6 +14,7 @@ from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import STDOUT
 from skyhaul_opt.formulations.grid import GridParameters
 from skyhaul_opt.formulations.highs_backend import SolverSettings
+from skyhaul_opt.workload import WorkLimits
 
 GRID_DEFAULTS = GridParameters()
 
@@ -25,6 +27,15 @@ MIN_ANGLE_STEP_DEG = 0.01
 MAX_RELAYS = 10_000
 MAX_YAWS = 360
 MAX_THREADS = 256
+
+
+WORK_LIMIT_HELP = {
+    "max_estimated_relays": "relays a chain method must place at least (the chain bound)",
+    "max_yaw_candidates": "GS yaws the radial step or maxcap may try",
+    "max_grid_points": "candidate points of the MILP grid",
+    "max_table_mib": "memory of the MILP's grid filter and tables, MiB",
+}
+MAX_WORK_LIMIT = 1e9
 
 
 def add_method_arguments(parser: argparse.ArgumentParser) -> None:
@@ -121,7 +132,11 @@ def add_method_arguments(parser: argparse.ArgumentParser) -> None:
         help="build the model from numpy arrays (default) or with Pyomo",
     )
     solver.add_argument(
-        "--time-limit", type=SECONDS, default=None, help="seconds, > 0 (at most a week)"
+        "--time-limit",
+        type=SECONDS,
+        default=None,
+        help="seconds, > 0 (at most a week): the MILP solver's limit; two-step, air-part and"
+        " maxcap stop their searches then and return the best verified configuration found",
     )
     solver.add_argument(
         "--mip-gap", type=real(0.0, 1.0), default=None, help="relative gap to stop at, in [0, 1]"
@@ -145,6 +160,21 @@ def add_method_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def add_work_limit_arguments(parser: argparse.ArgumentParser) -> None:
+    """The work limits every method is checked against before it builds anything."""
+    limits = parser.add_argument_group(
+        "work limits (every method; a run whose estimate exceeds one is refused before any work)"
+    )
+    for item in dataclasses.fields(WorkLimits):
+        limits.add_argument(
+            f"--{item.name.replace('_', '-')}",
+            type=real(above=0.0, maximum=MAX_WORK_LIMIT),
+            default=None,
+            metavar="N",
+            help=f"{WORK_LIMIT_HELP[item.name]} (default {item.default:g})",
+        )
+
+
 def _grid(args: argparse.Namespace) -> GridParameters:
     try:
         return GridParameters(
@@ -166,6 +196,11 @@ def _reporter(args: argparse.Namespace) -> Callable[[str], None]:
     return lambda line: print(line, file=stream)
 
 
+def _progress(line: str) -> None:
+    """A long heuristic run's progress line, on standard error (``--quiet`` turns it off)."""
+    print(line, file=sys.stderr, flush=True)
+
+
 def _settings(args: argparse.Namespace) -> SolverSettings:
     # the values were range-checked when the command line was parsed
     # the solver's log is written to standard output, which then carries the solution file
@@ -174,11 +209,13 @@ def _settings(args: argparse.Namespace) -> SolverSettings:
 
 
 # Options each method accepts, beyond --target-lambda and --quiet.
+# min-drone and steiner-mst make one bounded pass (their size is checked against the work
+# limits): there is no search to stop at a time limit.
 HEURISTIC_OPTIONS = {
     "min-drone": set(),
-    "two-step": {"budget", "yaw_step", "no_refine"},
-    "air-part": {"budget", "yaw_step"},
-    "maxcap": {"yaw_step"},
+    "two-step": {"budget", "yaw_step", "no_refine", "time_limit"},
+    "air-part": {"budget", "yaw_step", "time_limit"},
+    "maxcap": {"yaw_step", "time_limit"},
     "steiner-mst": {"max_hop"},
 }
 DEFAULTS = {
@@ -259,6 +296,11 @@ def method_options(args: argparse.Namespace, auto_seeds) -> dict[str, Any]:
         For an option the chosen method does not take, or a bad value.
     """
     _refuse_foreign(args)
+    limits = {
+        name: getattr(args, name)
+        for name in WorkLimits.names()
+        if getattr(args, name, None) is not None
+    }
     if args.method == "milp":
         seeds = tuple(read_solution(path).configuration for path in args.seed)
         if not args.no_auto_seed:
@@ -274,10 +316,14 @@ def method_options(args: argparse.Namespace, auto_seeds) -> dict[str, Any]:
             "write_model": args.write_model,
             "relay_limit": args.relay_limit,
             "report": None if args.quiet else _reporter(args),
+            **limits,
         }
     if args.method == "milp-steiner":
-        return {"grid": _grid(args), "settings": _settings(args)}
-    options: dict[str, Any] = {}
+        return {"grid": _grid(args), "settings": _settings(args), **limits}
+    options: dict[str, Any] = dict(limits)
+    if "time_limit" in HEURISTIC_OPTIONS[args.method]:
+        options["time_limit"] = args.time_limit
+        options["progress"] = None if args.quiet else _progress
     if args.method in ("two-step", "air-part"):
         options.update(budget=args.budget, yaw_step_deg=args.yaw_step)
     if args.method == "two-step":

@@ -7,7 +7,11 @@ import contextlib
 import sys
 
 from skyhaul_opt.cli.arguments import LAMBDA
-from skyhaul_opt.cli.method_options import add_method_arguments, method_options
+from skyhaul_opt.cli.method_options import (
+    add_method_arguments,
+    add_work_limit_arguments,
+    method_options,
+)
 from skyhaul_opt.configuration.files import write_solution
 from skyhaul_opt.errors import SkyhaulError
 from skyhaul_opt.fileio import STDOUT, check_output_target
@@ -46,6 +50,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     add_method_arguments(parser)
+    add_work_limit_arguments(parser)
     parser.set_defaults(run=run)
 
 
