@@ -8,9 +8,10 @@ unless a target is given.
 
 Before any work, :func:`skyhaul_opt.solve.solve` runs each method's ``check``: it refuses, with
 one line and exit 2, what the method cannot take. The chain methods (two-step, air-part,
-maxcap, steiner-mst) need relays with at least 2 radios: a relay links its upstream and
-downstream neighbours on two radios whose boresights the zig-zag or straight chain aims at,
-while a one-radio relay would time-share one radio for both (docs/design-notes.md). The MILP
+maxcap, steiner-mst) need relays with at least 2 radios, two of them at least 60 degrees
+apart: a relay links its upstream and downstream neighbours on two radios whose boresights the
+zig-zag or straight chain aims at, while a one-radio relay would time-share one radio for both,
+and radios closer together fold the chain back on itself (docs/design-notes.md). The MILP
 computes any layout and takes one-radio relays; min-drone places no relay. Each method's work
 is estimated and bounded by :mod:`skyhaul_opt.workload` before it builds anything.
 """
@@ -71,16 +72,34 @@ class Method:
         return 0.0 if self.maximizes_lambda(options) else 1.0
 
 
+# A chain turns by 180 deg minus the widest separation of two relay radios at every relay
+# (heuristics/zigzag.py), so each hop advances cos((180 - separation) / 2) of its length along
+# the way: half at a 60 deg separation. Below that, chains fold back on themselves: they
+# need several times the relays (0.5 deg apart: 230 times) and the run takes many minutes to
+# find that no yaw works.
+MIN_CHAIN_SEPARATION_DEG = 60.0
+
+
 def needs_two_radio_relays(name: str) -> Callable[[Instance, dict[str, Any], WorkLimits], None]:
-    """The check of a chain method: relays with at least 2 radios."""
+    """The check of a chain method: relays with 2 radios at least 60 degrees apart."""
 
     def check(instance: Instance, options: dict[str, Any], limits: WorkLimits) -> None:
-        count = instance.relay_radios.count
-        if count is not None and count < 2:
+        from skyhaul_opt.heuristics.zigzag import best_separation
+
+        layout = instance.relay_radios
+        if layout.count is not None and layout.count < 2:
             raise InputError(
                 instance.source,
                 "relays.radios",
                 f"{name} needs relays with at least 2 radios; use --method milp or min-drone",
+            )
+        separation = math.degrees(best_separation(layout)[0])
+        if separation < MIN_CHAIN_SEPARATION_DEG - 1e-9:
+            raise InputError(
+                instance.source,
+                "relays.offsets_deg",
+                f"{name} needs two relay radios at least {MIN_CHAIN_SEPARATION_DEG:g} deg apart"
+                f" (the widest pair here is {separation:.3g} deg); use --method milp",
             )
 
     return check

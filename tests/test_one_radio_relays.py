@@ -60,3 +60,21 @@ def test_min_drone_takes_one_radio_relays_it_does_not_use():
     """min-drone places no relay, so the relay layout does not matter to it."""
     solution, _ = solve(_instance(b_position=(150.0, 25.0)), "min-drone")
     assert solution.configuration.relay_count == 0
+
+
+@pytest.mark.parametrize("method", CHAIN_METHODS)
+def test_chain_methods_refuse_relay_radios_too_close_together(method):
+    """Relay radios 0.5 deg apart: refused at once (before, two-step ran for over 10 minutes).
+
+    A chain turns by 180 deg minus the radios' separation at every relay, so each hop would
+    advance 0.4 % of its length (found by the fuzz harness on exp3-before).
+    """
+    document = {
+        "name": "close-radios",
+        "radio_profile": "wap60g-paper",
+        "ground_station": {"radios": 2, "offsets_deg": [0, 180]},
+        "relays": {"radios": 2, "offsets_deg": [0, 0.5]},
+        "applications": [{"id": "A", "x": 0.0, "y": 360.0, "demand_mbps": 450}],
+    }
+    with pytest.raises(InputError, match=r"relays.offsets_deg: .* at least 60 deg apart"):
+        solve(instance_from_document(document), method)
