@@ -123,8 +123,12 @@ class RadioProfile:
         dist = np.asarray(dist, dtype=float)
         u = np.abs(np.asarray(alpha_u_deg, dtype=float))
         v = np.abs(np.asarray(alpha_v_deg, dtype=float))
-        angular = self.b * (u * u + v * v) + (self.c * dist + self.e) * (u + v)
-        return self.f + (self.d + self.a * dist) * dist + angular
+        # far beyond any range (1e154 m) the quadratic overflows to -inf: no capacity, as it
+        # should be, so the overflow is no news to report
+        with np.errstate(over="ignore", invalid="ignore"):
+            angular = self.b * (u * u + v * v) + (self.c * dist + self.e) * (u + v)
+            value = self.f + (self.d + self.a * dist) * dist + angular
+        return np.where(np.isnan(value), -np.inf, value)
 
     def clip(self, raw: ArrayLike) -> NDArray:
         """Apply the connectivity threshold and the cap to raw model values."""
