@@ -244,7 +244,17 @@ def solve_milp(
         from skyhaul_opt.formulations.pyomo_backend import solve_pyomo
 
         if options.write_model:
-            built.model.write(options.write_model, io_options={"symbolic_solver_labels": True})
+            from skyhaul_opt.fileio import atomic_write_with
+
+            # Pyomo picks the format from the name, so the temporary file keeps the suffix
+            atomic_write_with(
+                options.write_model,
+                lambda temporary: built.model.write(
+                    str(temporary), io_options={"symbolic_solver_labels": True}
+                ),
+                option="--write-model",
+                suffix=Path(options.write_model).suffix,
+            )
         outcome = solve_pyomo(built, options.solver, options.settings, start)
     else:
         names = None
