@@ -198,9 +198,11 @@ def fit_profile(
 
     fitted = x @ beta
     residual = y - fitted
-    mean_w = np.sum(weights * y) / np.sum(weights)
-    r2_weighted = 1.0 - np.sum(weights * residual**2) / np.sum(weights * (y - mean_w) ** 2)
-    r2 = 1.0 - np.sum(residual**2) / np.sum((y - y.mean()) ** 2)
+    # samples that hardly vary give 0 / 0 here: reported below as a degenerate fit
+    with np.errstate(divide="ignore", invalid="ignore"):
+        mean_w = np.sum(weights * y) / np.sum(weights)
+        r2_weighted = 1.0 - np.sum(weights * residual**2) / np.sum(weights * (y - mean_w) ** 2)
+        r2 = 1.0 - np.sum(residual**2) / np.sum((y - y.mean()) ** 2)
     relative = residual / np.maximum(np.abs(fitted), 1e-9)
     profile = RadioProfile(
         name,
