@@ -14,7 +14,7 @@ from skyhaul_opt.instance import read_instance
 from skyhaul_opt.migration import read_plan
 from skyhaul_opt.missions import Home, MissionOptions, export_missions, parse_utc, write_export
 from skyhaul_opt.missions.build import MIN_MARGIN_S
-from skyhaul_opt.missions.export import check_export_folder
+from skyhaul_opt.missions.export import MIN_FENCE_MARGIN_M, check_export_folder
 
 MAX_MARGIN_S = 3600.0  # an hour of slack per phase is already far more than any autopilot needs
 
@@ -56,10 +56,10 @@ def register(commands: argparse._SubParsersAction) -> None:
     )
     parser.add_argument(
         "--fence-margin",
-        type=real(0.0, MAX_LENGTH_M),
+        type=real(MIN_FENCE_MARGIN_M, MAX_LENGTH_M),
         default=30.0,
         metavar="M",
-        help="geofence margin (m, >= 0; default 30)",
+        help=f"geofence margin (m, at least {MIN_FENCE_MARGIN_M:g}; default 30)",
     )
     parser.set_defaults(run=run)
 

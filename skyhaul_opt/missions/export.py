@@ -167,6 +167,12 @@ def export_missions(
     """
     options = options or MissionOptions()
     options.check()
+    if not (math.isfinite(fence_margin_m) and fence_margin_m >= MIN_FENCE_MARGIN_M):
+        raise InputError(
+            "<argument>",
+            "--fence-margin",
+            f"must be at least {MIN_FENCE_MARGIN_M:g} m, got {fence_margin_m:g}",
+        )
     if instance.origin is None:
         raise InputError(
             instance.source,
@@ -327,6 +333,10 @@ def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path
     paths.append(out / "missions.json")
     return paths
 
+
+# A geofence nearer the flown path than GNSS position error trips the failsafe on noise, and a
+# vehicle that never leaves home (the GS) would get a fence of radius 0, which QGC refuses.
+MIN_FENCE_MARGIN_M = 5.0
 
 # A migration starts now or soon; these bounds only keep the barrier times (start + up to a
 # day of plan) inside what datetime can represent.

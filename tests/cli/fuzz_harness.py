@@ -310,7 +310,7 @@ OPTION_DOMAINS: dict[str, tuple[bool, float, bool, float]] = {
     "verify --target-lambda": (False, -math.inf, True, math.inf),
     "migrate --depot": (False, -math.inf, True, math.inf),
     "export-mission --margin": (False, 2, True, math.inf),
-    "export-mission --fence-margin": (False, 0, True, math.inf),
+    "export-mission --fence-margin": (False, 5, True, math.inf),
     "capacity sample --seed": (True, 0, True, math.inf),
     "capacity sample --noise": (False, 0, True, math.inf),
     "capacity sample --samples-per-cell": (True, 1, True, math.inf),

@@ -88,6 +88,7 @@ def test_bad_solve_options_exit_2_with_one_line(capsys, tmp_path, extra, option)
         ([*EXPORT, "--margin", "1e308"], "--margin"),
         ([*EXPORT, "--fence-margin", "nan"], "--fence"),
         ([*EXPORT, "--fence-margin", "-1"], "--fence"),
+        ([*EXPORT, "--fence-margin", "0"], "--fence"),
     ],
 )
 def test_bad_options_of_other_commands_exit_2_with_one_line(capsys, argv, option):

@@ -26,6 +26,19 @@ def relay_id(plan):
     return next(v.id for v in plan.vehicles if v.role == "relay")
 
 
+@pytest.mark.parametrize("margin", [0.0, 4.9, float("nan")])
+def test_a_fence_margin_below_gnss_error_is_refused(exp3, margin):
+    """A fence margin under 5 m is an input error.
+
+    Before, 0 gave the GS, which never leaves home, a fence of radius 0 that the strict
+    read-back refused: exit 4 (found by the fuzz benchmark).
+    """
+    instance, plan, _ = exp3
+    with pytest.raises(InputError) as caught:
+        export_missions(instance, plan, "plan", MissionOptions(), fence_margin_m=margin)
+    assert caught.value.path == "--fence-margin"
+
+
 @pytest.mark.parametrize(
     ("file_format", "options", "field"),
     [
