@@ -22,10 +22,12 @@ least the safety distance apart, 10 m by default, and never less than 1 m):
   below 1.2e-3 Mbps, and below 1e-4 Mbps at realistic link lengths and angles.
 
 Hence :data:`SECTOR_MARGIN_RAD` (1e-3 deg, 80 times the worst angular move at 10 m, 8 times
-at 1 m), :data:`CAPACITY_MARGIN_MBPS` (0.1 Mbps, 80 times the worst capacity move) and
-:data:`UTILIZATION_MARGIN` (1e-4 of a radio's time, 8 times the worst relative move). All are
-negligible for the plan itself: 1e-3 deg off a boresight costs < 0.05 Mbps, and 0.1 Mbps of
-capacity shortens the aligned range at the 100 Mbps threshold by 2 cm of its 400 m.
+at 1 m) and :data:`CAPACITY_MARGIN_MBPS` (0.1 Mbps, 80 times the worst capacity move); radios
+are planned on :func:`planned_capacity` (raw capacity less that margin, at most the cap), so
+that loads which fit keep fitting, while a demand equal to the cap, on the flat clipped part of
+the model, still fits exactly. All are negligible for the plan itself: 1e-3 deg off a
+boresight costs < 0.05 Mbps, and 0.1 Mbps of capacity shortens the aligned range at the 100 Mbps
+threshold by 2 cm of its 400 m.
 """
 
 from __future__ import annotations
@@ -50,12 +52,6 @@ SECTOR_MARGIN_RAD = math.radians(1e-3)
 #: Every link a solver's configuration uses has a raw capacity at least the connectivity
 #: threshold plus this (Mbps), and a capacity at least its load plus this.
 CAPACITY_MARGIN_MBPS = 0.1
-
-#: Radios whose links a solver sizes together (the GS radio shared by the first hops of a
-#: sector) are planned to at most ``1 - UTILIZATION_MARGIN`` of their time. Perturbations move
-#: a capacity of at least 100 Mbps by at most 1.2e-3 Mbps, i.e. a utilization by 1.2e-5
-#: relative; the verifier's slack is 1e-6: 1e-4 keeps the verdict with room to spare.
-UTILIZATION_MARGIN = 1e-4
 
 
 def sector_clear(clearance: ArrayLike) -> NDArray[np.bool_]:
@@ -98,10 +94,25 @@ def safe_range(profile: RadioProfile, demand: ArrayLike) -> NDArray | float:
         Distance in metres; ``nan`` where no distance carries the demand with the margin.
     """
     need = needed_capacity(profile, demand)
-    reach = np.asarray(profile.max_range(need), dtype=float)
-    # max_range refuses demands above the cap: a demand within the margin of it is refused too
+    # the raw capacity keeps the margin above the demand even at the cap: there the clipped
+    # capacity is flat (exactly the cap), so a demand equal to the cap is carried robustly
+    reach = np.asarray(profile.raw_range(need), dtype=float)
     result = np.where(np.asarray(demand, dtype=float) <= profile.cap, reach, np.nan)
     return float(result) if result.ndim == 0 else result
+
+
+def planned_capacity(profile: RadioProfile, raw: ArrayLike) -> NDArray[np.float64]:
+    """The capacity a solver counts on for a link of raw capacity ``raw`` (Mbps).
+
+    ``min(raw - CAPACITY_MARGIN_MBPS, cap)`` where the raw capacity keeps the margin above the
+    threshold, 0 elsewhere. A perturbation moves a raw capacity by far less than the margin,
+    so the link's true capacity stays at least this: a radio whose loads fit these capacities
+    keeps its verdict and its ``lambda``. At the cap the clipped capacity is flat, and a radio
+    may be planned full (a 1000 Mbps session on a 1000 Mbps link) without losing anything.
+    """
+    raw = np.asarray(raw, dtype=float)
+    usable = raw >= profile.threshold + CAPACITY_MARGIN_MBPS
+    return np.where(usable, np.minimum(raw - CAPACITY_MARGIN_MBPS, profile.cap), 0.0)
 
 
 def configuration_margins(instance: Instance, configuration: Configuration) -> tuple[float, float]:

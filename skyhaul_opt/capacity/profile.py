@@ -177,7 +177,26 @@ class RadioProfile:
             or above the best aligned capacity).
         """
         demand = np.asarray(demand, dtype=float)
-        need = np.maximum(demand, self.threshold)
+        result = np.where(demand <= self.cap, self.raw_range(demand), np.nan)
+        return float(result) if result.ndim == 0 else result
+
+    def raw_range(self, level: ArrayLike) -> NDArray | float:
+        """Largest aligned distance whose raw (unclipped) capacity is at least ``level``.
+
+        Unlike :meth:`max_range`, ``level`` may exceed the cap: a solver that wants the raw
+        capacity some margin above a demand at the cap asks for it here.
+
+        Parameters
+        ----------
+        level
+            Mbps; levels below the threshold count as the threshold.
+
+        Returns
+        -------
+        float or numpy.ndarray
+            Distance in metres; ``nan`` where even distance 0 falls short.
+        """
+        need = np.maximum(np.asarray(level, dtype=float), self.threshold)
         if self.a < 0:
             disc = self.d * self.d - 4.0 * self.a * (self.f - need)
             with np.errstate(invalid="ignore"):
@@ -189,8 +208,7 @@ class RadioProfile:
         else:
             root = np.full_like(need, np.inf)
             ok = np.ones_like(need, dtype=bool)
-        ok = ok & (root >= 0) & (demand <= self.cap)
-        result = np.where(ok, root, np.nan)
+        result = np.where(ok & (root >= 0), root, np.nan)
         return float(result) if result.ndim == 0 else result
 
     def best_capacity(self) -> float:

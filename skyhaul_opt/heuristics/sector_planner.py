@@ -6,8 +6,9 @@ hops and repaired (a hop added to the session on the fullest radio or with too l
 until the sector carries every session; hops are then taken away again while it still does.
 
 Margins (:mod:`skyhaul_opt.margins`): every hop is at most ``safe_range`` of its load (the
-capacity margin above the load and the threshold), and a sector's GS radio is planned to at most
-``1 - UTILIZATION_MARGIN`` of its time, so that no plan sits exactly on a capacity edge.
+capacity margin above the load and the threshold), and a sector's GS radio is planned on
+``planned_capacity`` (each first hop's raw capacity less the margin, at most the cap), so that
+no plan sits exactly on a capacity edge while a demand at the cap still fits.
 
 References
 ----------
@@ -26,9 +27,7 @@ from skyhaul_opt.heuristics.init_deploy import FirstHops, relax
 from skyhaul_opt.heuristics.zigzag import first_hop_bearing, hop_length
 from skyhaul_opt.instance.model import Application, Instance
 from skyhaul_opt.margins import CAPACITY_MARGIN_MBPS as CAPACITY
-from skyhaul_opt.margins import UTILIZATION_MARGIN, safe_range
-
-FULL = 1.0 - UTILIZATION_MARGIN  # the most of its time a sector's GS radio is planned to use
+from skyhaul_opt.margins import planned_capacity, safe_range
 
 
 @dataclass(frozen=True)
@@ -91,7 +90,7 @@ class SectorPlanner:
         for k, (app, plan) in enumerate(zip(self.apps, plans, strict=True)):
             length, alpha = self.first_hop(app, plan)
             raw = float(profile.raw(length, math.degrees(alpha), 0.0))
-            capacity = float(profile.clip(raw)) if raw >= profile.threshold + CAPACITY else 0.0
+            capacity = float(planned_capacity(profile, raw))
             out[k] = self.loads[k] / capacity if capacity > 0 else math.inf
         return out
 
@@ -121,9 +120,8 @@ class SectorPlanner:
                     for a, p in zip(self.apps, plans, strict=True)
                 ]
             )
-            # loads scaled up so that the relaxed shares of the true loads sum to at most FULL
-            loads = self.loads / FULL
-            hops = FirstHops(weight, loads, alphas, longest, self.instance.profile)
+            # the relaxation sizes the hops; the shares below check them with the margin
+            hops = FirstHops(weight, self.loads, alphas, longest, self.instance.profile)
             h = relax(hops, shortest, CAPACITY)
             if h is None:
                 return None
@@ -135,7 +133,7 @@ class SectorPlanner:
         for _ in range(sum(limit)):
             short = [k for k, p in enumerate(plans) if not self.interior_ok(k, p)]
             shares = self.shares(plans)
-            if not short and shares.sum() <= FULL:
+            if not short and shares.sum() <= 1.0:
                 return self._fewer_hops(plans)
             k = short[0] if short else int(np.argmax(shares))
             if plans[k].hops >= limit[k]:
@@ -155,7 +153,7 @@ class SectorPlanner:
             while plans[k].hops > 1:
                 fewer = ChainPlan(plans[k].hops - 1, plans[k].side)
                 trial = [*plans[:k], fewer, *plans[k + 1 :]]
-                if not self.interior_ok(k, fewer) or self.shares(trial).sum() > FULL:
+                if not self.interior_ok(k, fewer) or self.shares(trial).sum() > 1.0:
                     break
                 plans[k] = fewer
         return plans

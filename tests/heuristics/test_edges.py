@@ -12,6 +12,7 @@ import pytest
 
 from skyhaul_opt.configuration.model import Configuration, NodePose
 from skyhaul_opt.instance import instance_from_document
+from skyhaul_opt.margins import keeps_margins
 from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier import verify
 
@@ -152,3 +153,36 @@ def test_neighbours_on_exact_ties_are_kept_off_the_sector_boundaries(method):
         moved = verify(instance, _turned(configuration, "GS", change), target=target)
         assert moved.feasible == report.feasible
         assert moved.lam == pytest.approx(report.lam, abs=1e-6)
+
+
+@pytest.mark.parametrize("gs_radios", ["unlimited", 3])
+@pytest.mark.parametrize("method", ["two-step", "air-part", "maxcap"])
+def test_a_demand_equal_to_the_cap_gets_a_chain_that_keeps_its_verdict(method, gs_radios):
+    """A 1000 Mbps session at a 1000 Mbps cap is carried, robustly.
+
+    At the cap the clipped capacity is flat, so planning the radio full is no edge. A first
+    form of the margins planned every GS radio to at most 1 - 1e-4 of its time, which left
+    such a session without a chain (four paradise instances found no configuration).
+    """
+    instance = instance_from_document(
+        {
+            "name": "at-the-cap",
+            "radio_profile": "wap60g-paper",
+            "ground_station": {"radios": gs_radios},
+            "relays": {"radios": 3},
+            "applications": [
+                {"id": "A", "x": 0.0, "y": 300.0, "demand_mbps": 1000.0},
+                {"id": "B", "x": 250.0, "y": -80.0, "demand_mbps": 300.0},
+            ],
+        }
+    )
+    solution, report = solve(instance, method)
+    assert report.feasible and report.lam == pytest.approx(1.0)
+    assert keeps_margins(instance, solution.configuration)
+    # the session at the cap rides links whose raw capacity clears the cap by the margin
+    cap_links = [link for link in report.links if "A" in link.sessions]
+    raw = [
+        instance.profile.raw(link.distance, math.degrees(link.alpha_u), math.degrees(link.alpha_v))
+        for link in cap_links
+    ]
+    assert min(raw) >= 1000.0 + HALF_CAPACITY_MARGIN
