@@ -78,3 +78,30 @@ def test_chain_methods_refuse_relay_radios_too_close_together(method):
     }
     with pytest.raises(InputError, match=r"relays.offsets_deg: .* at least 60 deg apart"):
         solve(instance_from_document(document), method)
+
+
+def test_the_milp_command_on_one_radio_relays_seeds_without_crashing(tmp_path, capsys):
+    """skyhaul solve --method milp, as the chain methods' refusal recommends: no traceback.
+
+    The command line seeds the MILP with two-step, which refuses one-radio relays; before, the
+    seeding called the heuristic directly and its ValueError escaped as a traceback.
+    """
+    import json
+
+    from skyhaul_opt.cli import main
+
+    document = {
+        "name": "one-radio",
+        "radio_profile": "wap60g-paper",
+        "ground_station": {"radios": 1},
+        "relays": {"radios": 1},
+        "applications": [
+            {"id": "A", "x": 200.0, "y": 0.0, "demand_mbps": 100},
+            {"id": "B", "x": 0.0, "y": 170.0, "demand_mbps": 100},
+        ],
+    }
+    path = tmp_path / "one-radio.json"
+    path.write_text(json.dumps(document))
+    grid = ["--ring-step", "50", "--angle-step", "15", "--yaws", "6", "--corridor", "60"]
+    code = main(["solve", str(path), "--method", "milp", *grid, "--quiet"])
+    assert code == 0, capsys.readouterr().err

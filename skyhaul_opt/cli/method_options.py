@@ -135,8 +135,10 @@ def add_method_arguments(parser: argparse.ArgumentParser) -> None:
         "--time-limit",
         type=SECONDS,
         default=None,
-        help="seconds, > 0 (at most a week): the MILP solver's limit; two-step, air-part and"
-        " maxcap stop their searches then and return the best verified configuration found",
+        help="seconds, > 0 (at most a week): the MILP solver's limit (and, apart, its"
+        " automatic two-step seed's; building the tables is bounded by the work limits);"
+        " two-step, air-part and maxcap stop their searches then and return the best"
+        " verified configuration found",
     )
     solver.add_argument(
         "--mip-gap", type=real(0.0, 1.0), default=None, help="relative gap to stop at, in [0, 1]"

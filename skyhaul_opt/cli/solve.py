@@ -15,7 +15,6 @@ from skyhaul_opt.cli.method_options import (
 from skyhaul_opt.configuration.files import write_solution
 from skyhaul_opt.errors import SkyhaulError
 from skyhaul_opt.fileio import STDOUT, check_output_target
-from skyhaul_opt.heuristics.min_drone import solve_min_drone
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.methods import DEFAULT_METHOD, METHODS
 from skyhaul_opt.solve import solve
@@ -54,20 +53,31 @@ def register(commands: argparse._SubParsersAction) -> None:
     parser.set_defaults(run=run)
 
 
-def _auto_seeds(instance, target_lambda, budget):
+def _auto_seeds(instance, target_lambda, args):
     """Configurations the MILP is seeded with: MinDrone's and the two-step heuristic's.
 
-    With a relay budget the two-step seed is two-step's own budget solution (the most
-    ``lambda`` it reaches with at most ``budget`` relays), so that the MILP starts from what
-    the heuristic achieves under the same variant, never from an answer to another problem.
+    Both run through :func:`skyhaul_opt.solve.solve`, so that they are checked (a one-radio
+    relay instance gets no two-step seed instead of a crash), bounded by the work limits and
+    verified. With a relay budget the two-step seed is two-step's own budget solution (the
+    most ``lambda`` it reaches with at most ``budget`` relays), so that the MILP starts from
+    what the heuristic achieves under the same variant. ``--time-limit`` bounds this
+    heuristic run too (and then the MILP solver).
     """
-    from skyhaul_opt.heuristics.two_step import solve_two_step
-
-    seeds = [solve_min_drone(instance).configuration]
-    # without a heuristic configuration at this target the MILP decides alone
+    seeds = []
+    # a seed the verifier rejects (MinDrone leaving a session unconnected, two-step reaching
+    # no configuration at this target) is simply no seed: the MILP then decides alone
     with contextlib.suppress(SkyhaulError):
-        seeds.append(solve_two_step(instance, target_lambda, budget=budget).configuration)
+        seeds.append(solve(instance, "min-drone", 0.0)[0].configuration)
+    options = {"budget": args.budget, "time_limit": args.time_limit}
+    options["progress"] = None if args.quiet else _seed_progress
+    with contextlib.suppress(SkyhaulError):
+        target = None if args.budget is not None else target_lambda
+        seeds.append(solve(instance, "two-step", target, options)[0].configuration)
     return seeds
+
+
+def _seed_progress(line: str) -> None:
+    print(f"seed: {line}", file=sys.stderr, flush=True)
 
 
 def _grid_line(grid: dict) -> str:
@@ -119,18 +129,18 @@ def _milp_lines(statistics: dict) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     """Solve, print the summary, write the solution."""
     # refuse an output that cannot be written before any work (it is checked again at write)
-    if args.output:
+    if args.output is not None:
         check_output_target(args.output, "--output", allow_stdout=True)
     if args.write_model:
         check_output_target(args.write_model, "--write-model")
         check_output_target(f"{args.write_model}.map.json", "--write-model")
     instance = read_instance(args.instance)
     target = 1.0 if args.target_lambda is None else args.target_lambda
-    options = method_options(args, lambda: _auto_seeds(instance, target, args.budget))
+    options = method_options(args, lambda: _auto_seeds(instance, target, args))
     solution, report = solve(
         instance, args.method, target_lambda=args.target_lambda, options=options
     )
-    if args.output:
+    if args.output is not None:
         write_solution(solution, args.output, option="--output", allow_stdout=True)
     if not args.quiet:
         _print_summary(instance, solution, report, args.output)

@@ -100,3 +100,9 @@ def test_export_refuses_a_file_as_its_folder_before_reading_anything(tmp_path, c
     assert main(argv) == 2
     _one_line(capsys, "--out", "is not a folder")
     assert existing.read_text() == "keep\n"
+
+
+def test_an_empty_output_path_is_refused_not_ignored(capsys):
+    """-o "": exit 2 naming --output (it used to be taken as "no output" and exit 0)."""
+    assert main(["solve", str(PAPER / "exp1-near.json"), "-o", "", "--quiet"]) == 2
+    _one_line(capsys, "--output", "empty")
