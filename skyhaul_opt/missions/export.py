@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Literal
 
 from skyhaul_opt.errors import InputError, SkyhaulError
-from skyhaul_opt.fileio import atomic_write_text, dumps_json
+from skyhaul_opt.fileio import atomic_write_text, check_output_target, dumps_json
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.migration.plan_file import PlanFile
 from skyhaul_opt.migration.safety import check_separation
@@ -324,12 +324,18 @@ def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path
             f"{out} holds mission files of another export ({', '.join(stale[:3])}): use an"
             " empty folder",
         )
-    (out / "missions.json").unlink(missing_ok=True)  # no manifest until every file is written
+    # every target is checked before anything is touched: a folder, FIFO or device among
+    # them stops the export with the previous files (and manifest) as they were
+    manifest = check_output_target(out / "missions.json", "--out")
+    for name in export.files:
+        check_output_target(out / name, "--out")
+    if manifest is not None and manifest.exists():
+        manifest.unlink()  # no manifest until every file is written (a symlink keeps its link)
     paths = []
     for name, text in export.files.items():
-        atomic_write_text(out / name, text)
+        atomic_write_text(out / name, text, option="--out")
         paths.append(out / name)
-    atomic_write_text(out / "missions.json", dumps_json(export.manifest))
+    atomic_write_text(out / "missions.json", dumps_json(export.manifest), option="--out")
     paths.append(out / "missions.json")
     return paths
 

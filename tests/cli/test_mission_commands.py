@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 
 import pytest
 
@@ -137,3 +138,34 @@ def test_migrate_with_a_missing_configuration_is_a_one_line_error(exp3_files, tm
     assert result.returncode == 2
     assert len(result.stderr.strip().splitlines()) == 1 and "OLD and NEW" in result.stderr
     assert not (tmp_path / "p.json").exists()
+
+
+@pytest.mark.parametrize("blocker", ["fifo", "folder-as-manifest"])
+def test_a_second_export_blocked_by_a_non_regular_target_leaves_the_first_intact(
+    exp3_files, tmp_path, blocker
+):
+    """Every target is checked before anything is written or removed.
+
+    Before, the manifest was deleted first and the mission files were checked one by one as
+    they were written: a FIFO in place of one file left the folder half rewritten without its
+    manifest, and a folder named missions.json was a traceback (found in review).
+    """
+    out = tmp_path / "missions"
+    first = skyhaul("export-mission", AFTER, exp3_files["plan"], "--out", out)
+    assert first.returncode == 0, first.stderr
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    if blocker == "fifo":
+        victim = next(p for p in out.iterdir() if p.suffix == ".plan")
+        victim.unlink()
+        os.mkfifo(victim)
+        before.pop(victim.name)
+    else:
+        (out / "missions.json").unlink()
+        (out / "missions.json").mkdir()
+        before.pop("missions.json")
+    again = skyhaul("export-mission", AFTER, exp3_files["plan"], "--out", out)
+    assert again.returncode == 2, again.stderr
+    lines = again.stderr.strip().splitlines()
+    assert len(lines) == 1 and "--out" in lines[0] and "Traceback" not in again.stderr
+    after = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    assert after == before
