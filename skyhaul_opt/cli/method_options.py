@@ -30,7 +30,8 @@ MAX_THREADS = 256
 
 
 WORK_LIMIT_HELP = {
-    "max_estimated_relays": "relays a chain method must place at least (the chain bound)",
+    "max_estimated_relays": "relays a chain method must place at least (the chain bound, a"
+    " lower bound: the relays placed can be several times more)",
     "max_yaw_candidates": "GS yaws the radial step or maxcap may try",
     "max_grid_points": "candidate points of the MILP grid",
     "max_table_mib": "memory of the MILP's grid filter and tables, MiB",
