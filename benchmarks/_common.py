@@ -10,7 +10,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from skyhaul_opt.benchmarking.provenance import commit, provenance
-from skyhaul_opt.fileio import atomic_write_text
+from skyhaul_opt.safe_output import atomic_write_text
 
 __all__ = ["commit", "median_seconds", "provenance", "write_csv"]
 

@@ -42,7 +42,7 @@ from typing import Any
 
 from _common import provenance, write_csv
 
-from skyhaul_opt.fileio import atomic_write_text
+from skyhaul_opt.safe_output import atomic_write_text
 
 ROOT = Path(__file__).resolve().parents[1]
 HARNESS = ROOT / "tests" / "cli" / "fuzz_harness.py"

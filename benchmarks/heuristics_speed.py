@@ -28,10 +28,10 @@ import numpy as np
 from _common import provenance, write_csv
 
 from skyhaul_opt.errors import NoSolutionError
-from skyhaul_opt.fileio import atomic_write_text
 from skyhaul_opt.instance import instance_from_document
 from skyhaul_opt.instance.random_instances import random_document
 from skyhaul_opt.methods import get_method
+from skyhaul_opt.safe_output import atomic_write_text
 from skyhaul_opt.verifier import verify
 
 OUT = Path(__file__).resolve().parent / "results" / "heuristics"

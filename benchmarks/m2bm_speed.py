@@ -36,13 +36,13 @@ from _common import median_seconds, provenance, write_csv
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import maximum_bipartite_matching
 
-from skyhaul_opt.fileio import atomic_write_text
 from skyhaul_opt.migration.matching import (
     bottleneck_paper,
     bottleneck_threshold,
     distances,
     min_total_at_bottleneck,
 )
+from skyhaul_opt.safe_output import atomic_write_text
 
 OUT = Path(__file__).resolve().parent / "results" / "m2bm"
 TARGET_N, TARGET_S = 1000, 1.0

@@ -21,8 +21,8 @@ from pathlib import Path
 from _common import provenance, write_csv
 
 from skyhaul_opt.errors import SkyhaulError
-from skyhaul_opt.fileio import atomic_write_text
 from skyhaul_opt.instance import read_instance
+from skyhaul_opt.safe_output import atomic_write_text
 from skyhaul_opt.solve import solve
 from skyhaul_opt.suites import read_suite
 

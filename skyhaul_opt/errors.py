@@ -13,6 +13,11 @@ class SkyhaulError(Exception):
     exit_code = 2
 
 
+def os_error_reason(exc: OSError) -> str:
+    """What went wrong with a file, in the operating system's words (``Permission denied``)."""
+    return exc.strerror or str(exc) or type(exc).__name__
+
+
 class InputError(SkyhaulError):
     """A file or an argument is malformed.
 

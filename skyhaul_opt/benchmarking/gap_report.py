@@ -7,7 +7,7 @@ from pathlib import Path
 
 from skyhaul_opt.benchmarking.gap import MEASURING_METHODS, MIN_RELAY_METHODS
 from skyhaul_opt.benchmarking.summary import fmt, mean, median, number, values
-from skyhaul_opt.fileio import atomic_write_text
+from skyhaul_opt.safe_output import atomic_write_text
 
 BOUND_NOTES = (
     "- **chain bound** `max_k ceil(r_k / max_range(T_k)) - 1`: a rigorous lower bound for the"

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.fileio import atomic_write_text
+from skyhaul_opt.safe_output import atomic_write_text
 
 KEY = "task"
 COUNT = "task_rows"

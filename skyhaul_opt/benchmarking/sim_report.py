@@ -7,7 +7,7 @@ from pathlib import Path
 
 from skyhaul_opt.benchmarking.sim import METHODS
 from skyhaul_opt.benchmarking.summary import fmt, mean, median, values
-from skyhaul_opt.fileio import atomic_write_text
+from skyhaul_opt.safe_output import atomic_write_text
 
 PAPER_STEINER_SATISFACTION = {5: 75.0, 10: 45.0, 20: 22.0}
 

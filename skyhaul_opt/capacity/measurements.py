@@ -25,7 +25,8 @@ import numpy as np
 
 from skyhaul_opt.capacity.profile import MAX_CAP_MBPS, MAX_RANGE_M, RadioProfile
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.fileio import atomic_write_text, decode_utf8, read_limited_bytes
+from skyhaul_opt.fileio import decode_utf8, read_limited_bytes
+from skyhaul_opt.safe_output import atomic_write_text
 
 COLUMNS = ("distance_m", "angle_deg", "throughput_mbps")
 RANGES = {
@@ -118,7 +119,7 @@ def write_measurements(
     option: str = "",
     allow_stdout: bool = False,
 ) -> None:
-    """Write a measurement CSV atomically (see :func:`skyhaul_opt.fileio.atomic_write_text`).
+    """Write a measurement CSV atomically (see :func:`skyhaul_opt.safe_output.atomic_write_text`).
 
     Parameters
     ----------

@@ -24,7 +24,8 @@ import pydantic
 
 from skyhaul_opt.capacity.profile import RadioProfile
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
+from skyhaul_opt.fileio import dumps_json, read_json
+from skyhaul_opt.safe_output import atomic_write_text
 from skyhaul_opt.validation import show_value, validate
 
 _STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
@@ -142,7 +143,7 @@ def write_profile(
     option: str = "",
     allow_stdout: bool = False,
 ) -> None:
-    """Write a profile file atomically (see :func:`skyhaul_opt.fileio.atomic_write_text`).
+    """Write a profile file atomically (see :func:`skyhaul_opt.safe_output.atomic_write_text`).
 
     Parameters
     ----------

@@ -91,7 +91,8 @@ def _fingerprint(paths: list[Path]) -> str:
 
 def _check_same_run(path: Path, run: dict) -> None:
     """A resumed run must have the suite and parameters of the results it adds to."""
-    from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
+    from skyhaul_opt.fileio import dumps_json, read_json
+    from skyhaul_opt.safe_output import atomic_write_text
 
     if path.exists():
         before = read_json(path)

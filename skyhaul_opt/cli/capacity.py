@@ -31,12 +31,7 @@ from skyhaul_opt.capacity.profile_file import (
 )
 from skyhaul_opt.cli.arguments import SEED, integer, real
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.fileio import (
-    STDOUT,
-    atomic_path,
-    atomic_write_text,
-    check_output_target,
-)
+from skyhaul_opt.safe_output import STDOUT, atomic_path, atomic_write_text, check_output_target
 
 MAX_NAME_LENGTH = 100
 

@@ -11,9 +11,9 @@ from typing import Any
 from skyhaul_opt.cli.arguments import MAX_LENGTH_M, SECONDS, integer, real
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.fileio import STDOUT
 from skyhaul_opt.formulations.grid import GridParameters
 from skyhaul_opt.formulations.highs_backend import SolverSettings
+from skyhaul_opt.safe_output import STDOUT
 from skyhaul_opt.workload import WorkLimits
 
 GRID_DEFAULTS = GridParameters()

@@ -8,10 +8,10 @@ import sys
 from skyhaul_opt.cli.arguments import point
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.errors import InputError, NoSolutionError
-from skyhaul_opt.fileio import STDOUT, check_output_target
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.migration import plan_migration, write_plan
 from skyhaul_opt.migration.matching import METHODS
+from skyhaul_opt.safe_output import STDOUT, check_output_target
 from skyhaul_opt.verifier import verify
 
 

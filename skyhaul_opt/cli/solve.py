@@ -14,9 +14,9 @@ from skyhaul_opt.cli.method_options import (
 )
 from skyhaul_opt.configuration.files import write_solution
 from skyhaul_opt.errors import SkyhaulError
-from skyhaul_opt.fileio import STDOUT, check_output_target
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.methods import DEFAULT_METHOD, METHODS
+from skyhaul_opt.safe_output import STDOUT, check_output_target
 from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier.render import sessions_table
 

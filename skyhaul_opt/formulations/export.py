@@ -11,10 +11,11 @@ import math
 import os
 from pathlib import Path
 
-from skyhaul_opt.fileio import atomic_write_text, dumps_json
+from skyhaul_opt.fileio import dumps_json
 from skyhaul_opt.formulations.dcr_pyomo import node_names, yaw_labels
 from skyhaul_opt.formulations.matrix_model import MatrixModel
 from skyhaul_opt.formulations.tables import Tables
+from skyhaul_opt.safe_output import atomic_write_text
 
 
 def column_names(tables: Tables, model: MatrixModel) -> list[str]:

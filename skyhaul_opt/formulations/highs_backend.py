@@ -17,8 +17,8 @@ from pathlib import Path
 import highspy
 import numpy as np
 
-from skyhaul_opt.fileio import atomic_write_with
 from skyhaul_opt.formulations.matrix_model import MatrixModel
+from skyhaul_opt.safe_output import atomic_write_with
 
 # HiGHS keeps one global thread scheduler, sized by the first run; a run asking for another
 # thread count (None: HiGHS's default) must reset it, or HiGHS refuses to solve

@@ -244,7 +244,7 @@ def solve_milp(
         from skyhaul_opt.formulations.pyomo_backend import solve_pyomo
 
         if options.write_model:
-            from skyhaul_opt.fileio import atomic_write_with
+            from skyhaul_opt.safe_output import atomic_write_with
 
             # Pyomo picks the format from the name, so the temporary file keeps the suffix
             atomic_write_with(

@@ -6,9 +6,10 @@ import os
 from typing import Any
 
 from skyhaul_opt.capacity.profile_file import bundled_profile_names, load_bundled_profile
-from skyhaul_opt.fileio import atomic_write_text, dumps_json
+from skyhaul_opt.fileio import dumps_json
 from skyhaul_opt.geometry import degrees_exact
 from skyhaul_opt.instance.model import Instance, RadioLayout
+from skyhaul_opt.safe_output import atomic_write_text
 
 
 def _radios(layout: RadioLayout) -> dict[str, Any]:

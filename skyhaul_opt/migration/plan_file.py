@@ -13,8 +13,9 @@ import pydantic
 
 from skyhaul_opt import limits
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
+from skyhaul_opt.fileio import dumps_json, read_json
 from skyhaul_opt.migration.plan import MigrationPlan
+from skyhaul_opt.safe_output import atomic_write_text
 from skyhaul_opt.validation import ID_PATTERN, finite_everywhere, validate
 
 _STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
@@ -186,7 +187,7 @@ def write_plan(
     option: str = "",
     allow_stdout: bool = False,
 ) -> None:
-    """Write a plan file atomically (:func:`skyhaul_opt.fileio.atomic_write_text`).
+    """Write a plan file atomically (:func:`skyhaul_opt.safe_output.atomic_write_text`).
 
     Parameters
     ----------

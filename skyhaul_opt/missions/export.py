@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Literal
 
 from skyhaul_opt.errors import InputError, SkyhaulError
-from skyhaul_opt.fileio import atomic_write_text, check_output_target, dumps_json
+from skyhaul_opt.fileio import dumps_json
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.migration.plan_file import PlanFile
 from skyhaul_opt.migration.safety import check_separation
@@ -34,6 +34,7 @@ from skyhaul_opt.missions.items import NAV_LAND, NAV_TAKEOFF
 from skyhaul_opt.missions.qgc_plan import plan_document, plan_text
 from skyhaul_opt.missions.strict import ParsedItem, parse_plan, parse_wpl
 from skyhaul_opt.missions.wpl import wpl_text
+from skyhaul_opt.safe_output import atomic_write_text, check_output_target
 
 # ArduCopter defaults: FENCE_ALT_MAX 100 m, FENCE_RADIUS 300 m (active once the fence is enabled)
 FENCE_ALT_MAX_DEFAULT_M = 100.0

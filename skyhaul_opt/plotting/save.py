@@ -15,7 +15,7 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.fileio import STDOUT, atomic_write_with, check_output_target
+from skyhaul_opt.safe_output import STDOUT, atomic_write_with, check_output_target
 
 # Formats matplotlib lists but cannot write without outside tools.
 _UNAVAILABLE = {"pgf": "needs a LaTeX installation"}
@@ -76,7 +76,7 @@ def check_image_target(
     *,
     allow_stdout: bool = False,
 ) -> str:
-    """Check an image output before drawing: its format and the target (see ``fileio``).
+    """Check an image output before drawing: its format and the target (see ``safe_output``).
 
     Returns
     -------
@@ -87,7 +87,7 @@ def check_image_target(
     ------
     InputError
         One line naming the option, as :func:`image_format` and
-        :func:`skyhaul_opt.fileio.check_output_target`.
+        :func:`skyhaul_opt.safe_output.check_output_target`.
     """
     check_output_target(path, option, allow_stdout=allow_stdout)
     return image_format(path, option, format)

@@ -14,8 +14,9 @@ from pathlib import Path
 from typing import Any
 
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.fileio import atomic_write_text, dumps_json, read_json
+from skyhaul_opt.fileio import dumps_json, read_json
 from skyhaul_opt.instance import instance_from_document
+from skyhaul_opt.safe_output import atomic_write_text
 
 SUITE_FORMAT = "skyhaul-suite"
 

@@ -1,7 +1,7 @@
 """solve, migrate and export-mission check their outputs before any work, and accept ``-o -``.
 
 The rules of each kind of target (device nodes, folders, FIFOs, symlinks, read-only folders)
-are tested on the write helper itself in ``tests/test_fileio.py``; here the commands must apply
+are tested on the write helper itself in ``tests/test_safe_output.py``; here the commands must apply
 them up front (the instance named here does not even exist: the output is refused first) and
 keep standard output clean when it carries the file.
 """

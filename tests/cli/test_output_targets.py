@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from skyhaul_opt import fileio
+from skyhaul_opt import safe_output
 from skyhaul_opt.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -122,7 +122,7 @@ def test_sample_into_a_folder_that_refuses_writing_is_one_line(tmp_path, capsys,
     """A read-only folder as a user meets it: exit 2, one line, nothing written.
 
     The permission check is mocked (the suite runs as root, whom the folder does not stop);
-    tests/test_fileio.py also drops to nobody for the real thing.
+    tests/test_safe_output.py also drops to nobody for the real thing.
     """
     real_access = os.access
     folder = tmp_path / "ro"
@@ -133,7 +133,7 @@ def test_sample_into_a_folder_that_refuses_writing_is_one_line(tmp_path, capsys,
             return False
         return real_access(path, mode, *args, **kwargs)
 
-    monkeypatch.setattr(fileio.os, "access", access)
+    monkeypatch.setattr(safe_output.os, "access", access)
     code, _, err = run(capsys, "capacity", "sample", "-o", folder / "m.csv")
     assert code == 2
     assert one_line(err) == (

@@ -178,7 +178,7 @@ def test_a_write_interrupted_at_the_rename_keeps_the_previous_file(
     def fail(*_):
         raise OSError("simulated failure")
 
-    monkeypatch.setattr("skyhaul_opt.fileio.os.replace", fail)
+    monkeypatch.setattr("skyhaul_opt.safe_output.os.replace", fail)
     with pytest.raises(OSError, match="simulated"):
         write_plan(plan, target)
     assert target.read_text(encoding="utf-8") == "previous"
