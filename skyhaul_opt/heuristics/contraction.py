@@ -33,12 +33,12 @@ import numpy as np
 from scipy.optimize import minimize
 
 from skyhaul_opt.heuristics.clock import RunClock
+from skyhaul_opt.heuristics.contraction_region import INSIDE_TOL, contraction_points
 from skyhaul_opt.heuristics.neighbourhood import best_lambda_on_grid
 from skyhaul_opt.heuristics.solve_orient import orientation_lambda, solve_orient
 from skyhaul_opt.heuristics.working import Working
 from skyhaul_opt.verifier import verify
 
-INSIDE_TOL = 1e-7
 # refine a region only when its best probe point already reaches this share of the target
 REFINE_FROM = 0.7
 REFINE_STEPS = 80
@@ -58,47 +58,6 @@ class ContractionStats:
     refined: int = 0
     screened: int = 0
     stopped: bool = False
-
-
-def disc_vertices(centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
-    """Vertices of the intersection of discs: pairwise circle crossings inside every disc."""
-    centres, radii = np.asarray(centres, dtype=float), np.asarray(radii, dtype=float)
-    a, b = np.triu_indices(len(centres), k=1)
-    delta = centres[b] - centres[a]
-    gap = np.hypot(delta[:, 0], delta[:, 1])
-    ra, rb = radii[a], radii[b]
-    crossing = (gap > 0) & (gap <= ra + rb) & (gap >= np.abs(ra - rb))
-    if not crossing.any():
-        return np.zeros((0, 2))
-    a, delta, gap, ra, rb = a[crossing], delta[crossing], gap[crossing], ra[crossing], rb[crossing]
-    along = (ra * ra - rb * rb + gap * gap) / (2 * gap)
-    height = np.sqrt(np.maximum(ra * ra - along * along, 0.0))
-    base = centres[a] + (along / gap)[:, None] * delta
-    normal = np.column_stack([-delta[:, 1], delta[:, 0]]) / gap[:, None]
-    # both crossings of each pair, in pair order (+ then -), as the scan order breaks ties
-    points = np.stack([base + height[:, None] * normal, base - height[:, None] * normal], axis=1)
-    points = points.reshape(-1, 2)
-    reach = np.hypot(
-        points[:, None, 0] - centres[None, :, 0], points[:, None, 1] - centres[None, :, 1]
-    )
-    return points[np.all(reach <= radii + INSIDE_TOL, axis=1)]
-
-
-def contraction_points(centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
-    """The paper's candidates: the region's vertices and their centroid (empty: no region)."""
-    vertices = disc_vertices(centres, radii)
-    if len(vertices):
-        return np.vstack([vertices, vertices.mean(axis=0)])
-    # no crossing inside: the region is one whole disc (inside all others) or empty
-    for k in np.argsort(radii):
-        if np.all(np.hypot(*(centres - centres[k]).T) + radii[k] <= radii + INSIDE_TOL):
-            target = centres.mean(axis=0)
-            offset = target - centres[k]
-            norm = float(np.hypot(*offset))
-            if norm <= radii[k]:
-                return target.reshape(1, 2)
-            return (centres[k] + offset / norm * radii[k]).reshape(1, 2)
-    return np.zeros((0, 2))
 
 
 class Contractor:

@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from skyhaul_opt.heuristics.contraction import (
+from skyhaul_opt.heuristics.contraction import Contractor
+from skyhaul_opt.heuristics.contraction_region import (
     INSIDE_TOL,
-    Contractor,
     contraction_points,
     disc_vertices,
 )

@@ -9,7 +9,7 @@ import pytest
 
 from skyhaul_opt.configuration import solution_document
 from skyhaul_opt.errors import NoSolutionError
-from skyhaul_opt.heuristics.contraction import contraction_points, disc_vertices
+from skyhaul_opt.heuristics.contraction_region import contraction_points, disc_vertices
 from skyhaul_opt.heuristics.radial import radial_step
 from skyhaul_opt.heuristics.two_step import solve_two_step
 from skyhaul_opt.instance import instance_from_document
