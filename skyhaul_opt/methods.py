@@ -51,6 +51,9 @@ class Method:
     check
         ``check(instance, options, limits)``: raises :class:`~skyhaul_opt.errors.InputError`
         for an instance or option the method cannot take; cheap, run before any work.
+    timed
+        Whether ``run`` takes ``time_limit`` and ``progress``; a one-pass method (its size
+        already bounded by its check) does not, and :func:`skyhaul_opt.solve.solve` drops them.
     bounded
         Whether ``run`` takes ``limits=`` (:class:`~skyhaul_opt.workload.WorkLimits`) and
         estimates its own work against them.
@@ -62,6 +65,7 @@ class Method:
     measures_lambda: bool = False
     check: Callable[[Instance, dict[str, Any], WorkLimits], None] | None = None
     bounded: bool = False
+    timed: bool = True
 
     def maximizes_lambda(self, options: dict[str, Any]) -> bool:
         """Whether this run measures ``lambda`` instead of reaching a target with fewest relays."""
@@ -120,13 +124,7 @@ def _check_steiner_mst(instance: Instance, options: dict[str, Any], limits: Work
     check_tree_method(instance, "steiner-mst", max_hop, limits)
 
 
-def _min_drone(
-    instance: Instance,
-    target_lambda: float,
-    time_limit: float | None = None,
-    progress: Callable[[str], None] | None = None,
-) -> SolverOutput:
-    # one Solve_Orient at the GS: nothing long to limit or report
+def _min_drone(instance: Instance, target_lambda: float) -> SolverOutput:
     return solve_min_drone(instance)
 
 
@@ -159,9 +157,6 @@ def _steiner_mst(
 ) -> SolverOutput:
     from skyhaul_opt.heuristics.steiner_mst import solve_steiner_mst
 
-    # its work is bounded by the relay estimate of the check; it has no time limit yet
-    options.pop("time_limit", None)
-    options.pop("progress", None)
     return solve_steiner_mst(instance, **options)
 
 
@@ -227,12 +222,14 @@ METHODS: dict[str, Method] = {
             measures_lambda=True,
             check=_check_steiner_mst,
             bounded=True,
+            timed=False,
         ),
         Method(
             "min-drone",
             "no relays; the GS yaw that maximizes lambda (the paper's field baseline)",
             _min_drone,
             measures_lambda=True,
+            timed=False,
         ),
         Method(
             "milp",

@@ -88,6 +88,9 @@ def solve(
     start = time.perf_counter()
     if entry.bounded:
         options["limits"] = limits
+    if not entry.timed:  # one bounded pass: nothing to stop or report
+        options.pop("time_limit", None)
+        options.pop("progress", None)
     output = entry.run(instance, target, **options)
     elapsed = time.perf_counter() - start
     report = verify(instance, output.configuration, target=target)

@@ -119,18 +119,11 @@ def write_measurements(
     option: str = "",
     allow_stdout: bool = False,
 ) -> None:
-    """Write a measurement CSV atomically (see :func:`skyhaul_opt.safe_output.atomic_write_text`).
+    """Write a measurement CSV atomically.
 
-    Parameters
-    ----------
-    measurements
-        The samples.
-    path
-        The file; ``"-"`` for standard output when ``allow_stdout``.
-    option
-        The option that named ``path``, for messages.
-    allow_stdout
-        Whether ``"-"`` means standard output.
+    ``path``, ``option`` (the command-line option that named it, for messages) and
+    ``allow_stdout`` (whether ``"-"`` means standard output) are those of
+    :func:`skyhaul_opt.safe_output.atomic_write_text`.
     """
     lines = [",".join(COLUMNS)]
     for d, a, t in zip(

@@ -143,20 +143,12 @@ def write_profile(
     option: str = "",
     allow_stdout: bool = False,
 ) -> None:
-    """Write a profile file atomically (see :func:`skyhaul_opt.safe_output.atomic_write_text`).
+    """Write a profile file atomically.
 
-    Parameters
-    ----------
-    profile
-        The profile.
-    path
-        The file; ``"-"`` for standard output when ``allow_stdout``.
-    fit
-        Statistics of the fit, recorded as ``fit``.
-    option
-        The option that named ``path``, for messages.
-    allow_stdout
-        Whether ``"-"`` means standard output.
+    ``fit`` is the fit record to keep beside the coefficients (``None``: none).
+    ``path``, ``option`` (the command-line option that named it, for messages) and
+    ``allow_stdout`` (whether ``"-"`` means standard output) are those of
+    :func:`skyhaul_opt.safe_output.atomic_write_text`.
     """
     text = profile_text(profile, fit)
     atomic_write_text(path, text, option=option, allow_stdout=allow_stdout)

@@ -13,6 +13,7 @@ from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.formulations.grid import GridParameters
 from skyhaul_opt.formulations.highs_backend import SolverSettings
+from skyhaul_opt.methods import METHODS
 from skyhaul_opt.safe_output import STDOUT
 from skyhaul_opt.workload import WorkLimits
 
@@ -212,14 +213,17 @@ def _settings(args: argparse.Namespace) -> SolverSettings:
 
 
 # Options each method accepts, beyond --target-lambda and --quiet.
-# min-drone and steiner-mst make one bounded pass (their size is checked against the work
-# limits): there is no search to stop at a time limit.
+# The heuristics that search (Method.timed) also take --time-limit; min-drone and steiner-mst
+# make one bounded pass (their size is checked against the work limits).
 HEURISTIC_OPTIONS = {
-    "min-drone": set(),
-    "two-step": {"budget", "yaw_step", "no_refine", "time_limit"},
-    "air-part": {"budget", "yaw_step", "time_limit"},
-    "maxcap": {"yaw_step", "time_limit"},
-    "steiner-mst": {"max_hop"},
+    name: options | ({"time_limit"} if METHODS[name].timed else set())
+    for name, options in {
+        "min-drone": set(),
+        "two-step": {"budget", "yaw_step", "no_refine"},
+        "air-part": {"budget", "yaw_step"},
+        "maxcap": {"yaw_step"},
+        "steiner-mst": {"max_hop"},
+    }.items()
 }
 DEFAULTS = {
     "budget": None,

@@ -196,18 +196,11 @@ def write_solution(
     option: str = "",
     allow_stdout: bool = False,
 ) -> None:
-    """Write a solution file atomically (:func:`skyhaul_opt.safe_output.atomic_write_text`).
+    """Write a solution file atomically.
 
-    Parameters
-    ----------
-    solution
-        The solution.
-    path
-        The file; ``"-"`` is standard output when ``allow_stdout``.
-    option
-        The option that named the file, for messages.
-    allow_stdout
-        Whether ``"-"`` means standard output.
+    ``path``, ``option`` (the command-line option that named it, for messages) and
+    ``allow_stdout`` (whether ``"-"`` means standard output) are those of
+    :func:`skyhaul_opt.safe_output.atomic_write_text`.
     """
     text = dumps_json(solution_document(solution))
     atomic_write_text(path, text, option=option, allow_stdout=allow_stdout)
