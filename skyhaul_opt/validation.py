@@ -102,6 +102,11 @@ def show_value(value: Any) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
 
 
+def show_text(text: str, limit: int = 24) -> str:
+    """A piece of user text for a one-line message, cut to ``limit`` characters."""
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
 def show_number(value: Any) -> str:
     """A bound or limit as a person writes it: ``0`` rather than ``0.0``."""
     if isinstance(value, float) and value.is_integer() and abs(value) < 1e15:

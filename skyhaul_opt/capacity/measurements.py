@@ -27,6 +27,7 @@ from skyhaul_opt.capacity.profile import MAX_CAP_MBPS, MAX_RANGE_M, RadioProfile
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import decode_utf8, read_limited_bytes
 from skyhaul_opt.safe_output import atomic_write_text
+from skyhaul_opt.validation import show_text
 
 COLUMNS = ("distance_m", "angle_deg", "throughput_mbps")
 RANGES = {
@@ -91,25 +92,28 @@ def _parse(text: str, source: str) -> Measurements:
             try:
                 value = float(row[index])
             except ValueError:
-                raise InputError(source, where, f"not a number: {_shown(row[index])!r}") from None
+                raise InputError(
+                    source, where, f"not a number: {show_text(row[index].strip())!r}"
+                ) from None
             if not math.isfinite(value):
-                raise InputError(source, where, f"must be finite, got {_shown(row[index])}")
+                raise InputError(
+                    source, where, f"must be finite, got {show_text(row[index].strip())}"
+                )
             low, high = RANGES[name]
             if value < low:
-                raise InputError(source, where, f"must be >= {low:g}, got {_shown(row[index])}")
+                raise InputError(
+                    source, where, f"must be >= {low:g}, got {show_text(row[index].strip())}"
+                )
             if value > high:
-                raise InputError(source, where, f"must be <= {high:g}, got {_shown(row[index])}")
+                raise InputError(
+                    source, where, f"must be <= {high:g}, got {show_text(row[index].strip())}"
+                )
             values.append(value)
         rows.append(values)
     if not rows:
         raise InputError(source, "", "no measurement rows")
     data = np.array(rows, dtype=float)
     return Measurements(data[:, 0], data[:, 1], data[:, 2])
-
-
-def _shown(cell: str) -> str:
-    cell = cell.strip()
-    return cell if len(cell) <= 24 else cell[:21] + "..."
 
 
 def write_measurements(

@@ -14,7 +14,7 @@ import math
 from collections.abc import Callable
 
 from skyhaul_opt import limits
-from skyhaul_opt.validation import show_number
+from skyhaul_opt.validation import show_number, show_text
 
 # Integers longer than this are refused before int() parses them (int() of a huge string is
 # quadratic, and no option needs more digits).
@@ -34,10 +34,6 @@ def _bounds_text(
     if below is not None:
         checks.append((lambda v: v < below, f"must be < {show_number(below)}"))
     return checks
-
-
-def _shown(text: str) -> str:
-    return text if len(text) <= 24 else text[:21] + "..."
 
 
 def real(
@@ -67,12 +63,12 @@ def real(
         try:
             value = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"must be a number, got {_shown(text)!r}") from None
+            raise argparse.ArgumentTypeError(f"must be a number, got {show_text(text)!r}") from None
         if not math.isfinite(value):
-            raise argparse.ArgumentTypeError(f"must be a finite number, got {_shown(text)!r}")
+            raise argparse.ArgumentTypeError(f"must be a finite number, got {show_text(text)!r}")
         for ok, problem in checks:
             if not ok(value):
-                raise argparse.ArgumentTypeError(f"{problem}, got {_shown(text)}")
+                raise argparse.ArgumentTypeError(f"{problem}, got {show_text(text)}")
         return value
 
     parse.__name__ = "number"  # argparse names the type in its fallback message
@@ -97,11 +93,11 @@ def integer(minimum: int | None = None, maximum: int | None = None) -> Callable[
     def parse(text: str) -> int:
         digits = text.strip().lstrip("+-")
         if not digits.isdigit() or len(digits) > _MAX_DIGITS:
-            raise argparse.ArgumentTypeError(f"must be an integer, got {_shown(text)!r}")
+            raise argparse.ArgumentTypeError(f"must be an integer, got {show_text(text)!r}")
         value = int(text)
         for ok, problem in checks:
             if not ok(value):
-                raise argparse.ArgumentTypeError(f"{problem}, got {_shown(text)}")
+                raise argparse.ArgumentTypeError(f"{problem}, got {show_text(text)}")
         return value
 
     parse.__name__ = "integer"
@@ -120,10 +116,12 @@ def point(text: str) -> tuple[float, float]:
     try:
         x, y = (float(v) for v in text.split(","))
     except ValueError:
-        raise argparse.ArgumentTypeError(f'must be "X,Y" in metres, got {_shown(text)!r}') from None
+        raise argparse.ArgumentTypeError(
+            f'must be "X,Y" in metres, got {show_text(text)!r}'
+        ) from None
     if not all(math.isfinite(v) and abs(v) <= MAX_LENGTH_M for v in (x, y)):
         raise argparse.ArgumentTypeError(
-            f"X and Y must be finite and within {MAX_LENGTH_M:g} m, got {_shown(text)!r}"
+            f"X and Y must be finite and within {MAX_LENGTH_M:g} m, got {show_text(text)!r}"
         )
     return x, y
 

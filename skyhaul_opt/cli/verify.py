@@ -7,7 +7,6 @@ import sys
 
 from skyhaul_opt.cli.arguments import LAMBDA
 from skyhaul_opt.configuration.files import read_solution
-from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.verifier import verify
 from skyhaul_opt.verifier.render import render_report
@@ -36,8 +35,7 @@ def run(args: argparse.Namespace) -> int:
     instance = read_instance(args.instance)
     solution = read_solution(args.solution)
     target = solution.target_lambda if args.target_lambda is None else args.target_lambda
-    if not 0.0 <= target <= 1.0:
-        raise InputError("<argument>", "--target-lambda", f"must lie in [0, 1], got {target}")
+    # both in [0, 1]: the option's type and the solution file's schema check it
     if solution.instance and solution.instance != instance.name:
         print(
             f"warning: the solution is for instance {solution.instance!r}, not {instance.name!r}",
