@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import copy
 import json
+import os
+import stat
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -32,3 +35,20 @@ def paper_instances():
 def base_document():
     """A fresh, valid instance document (exp1-near) to modify in a test."""
     return copy.deepcopy(json.loads((PAPER / "exp1-near.json").read_text()))
+
+
+@pytest.fixture
+def null_device() -> Callable[[Path], Path]:
+    """``make(path)``: a private character device like /dev/null (major 1, minor 3) at ``path``.
+
+    Tests of output targets use these nodes, never the machine's own ``/dev``.
+    """
+
+    def make(path: Path) -> Path:
+        try:
+            os.mknod(path, stat.S_IFCHR | 0o600, os.makedev(1, 3))
+        except PermissionError:
+            pytest.skip("creating a device node needs CAP_MKNOD (run as root)")
+        return path
+
+    return make

@@ -50,15 +50,6 @@ def listing(folder: Path) -> dict[str, tuple[int, int]]:
     return result
 
 
-def null_device(path: Path) -> Path:
-    """A private character device like /dev/null (major 1, minor 3) at ``path``."""
-    try:
-        os.mknod(path, stat.S_IFCHR | 0o600, os.makedev(1, 3))
-    except PermissionError:
-        pytest.skip("creating a device node needs CAP_MKNOD (run as root)")
-    return path
-
-
 def refused(target: Path, option: str = "-o") -> OutputError:
     """Write to ``target`` expecting a refusal; check its (nearest existing) folder is unchanged."""
     folder = next(p for p in target.parents if p.exists())
@@ -190,7 +181,7 @@ def test_a_path_ending_with_a_slash_is_refused(tmp_path):
     assert os.listdir(tmp_path) == []
 
 
-def test_a_character_device_is_refused_and_stays_a_device(tmp_path):
+def test_a_character_device_is_refused_and_stays_a_device(tmp_path, null_device):
     """-o NODE (a private null device) -> one line; the node is still a character device.
 
     The old code renamed a regular file over it (as root, /dev/full became a JSON file).
@@ -201,7 +192,7 @@ def test_a_character_device_is_refused_and_stays_a_device(tmp_path):
     assert stat.S_ISCHR(os.lstat(node).st_mode)
 
 
-def test_a_symlink_to_a_device_is_refused(tmp_path):
+def test_a_symlink_to_a_device_is_refused(tmp_path, null_device):
     """A link to a device is followed, and the device refused; link and node unchanged."""
     node = null_device(tmp_path / "null")
     link = tmp_path / "out.json"

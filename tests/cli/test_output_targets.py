@@ -59,19 +59,10 @@ def measurements(tmp_path_factory) -> Path:
     return path
 
 
-def null_device(path: Path) -> Path:
-    """A private null device (major 1, minor 3) at ``path``."""
-    try:
-        os.mknod(path, stat.S_IFCHR | 0o600, os.makedev(1, 3))
-    except PermissionError:
-        pytest.skip("creating a device node needs CAP_MKNOD (run as root)")
-    return path
-
-
 # --- -o to each kind of target, as docs/formats.md "Output files" says -----------------------
 
 
-def test_sample_to_a_device_node_is_refused_and_the_node_kept(tmp_path, capsys):
+def test_sample_to_a_device_node_is_refused_and_the_node_kept(tmp_path, null_device, capsys):
     """-o NODE: exit 2, one line; the node is still a character device (was replaced)."""
     node = null_device(tmp_path / "full")
     code, _, err = run(capsys, "capacity", "sample", "-o", node)
@@ -295,7 +286,7 @@ def test_plot_with_an_unusable_extension_is_one_line(tmp_path, capsys, solution,
     assert code == 2 and message in one_line(err) and entries(tmp_path) == []
 
 
-def test_plot_to_a_device_node_is_refused(tmp_path, capsys, solution):
+def test_plot_to_a_device_node_is_refused(tmp_path, null_device, capsys, solution):
     """plot -o NODE.png: exit 2, the node kept."""
     node = null_device(tmp_path / "null.png")
     code, _, err = run(capsys, "plot", EXP1, solution, "-o", node)
