@@ -17,6 +17,12 @@ from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import dumps_json, read_json
 from skyhaul_opt.instance import instance_from_document
 from skyhaul_opt.safe_output import atomic_write_text
+from skyhaul_opt.suites.paradise import (
+    SUITE_RULES,
+    GsRadios,
+    paradise_documents,
+    parse_gs_radios,
+)
 
 SUITE_FORMAT = "skyhaul-suite"
 
@@ -27,30 +33,69 @@ def _small(seed: int) -> list[dict[str, Any]]:
     return small_documents(seed)
 
 
-def _paradise(seed: int) -> list[dict[str, Any]]:
-    from skyhaul_opt.suites.paradise import paradise_documents
+def _paradise(rule: GsRadios) -> Callable[[int], list[dict[str, Any]]]:
+    """The generator of the paradise suite with GS radio rule ``rule``."""
 
-    return paradise_documents(seed)
+    def documents(seed: int) -> list[dict[str, Any]]:
+        return paradise_documents(seed, rule)
 
+    return documents
+
+
+# The paradise suites differ only in the GS's radios: "paradise" (unlimited), then
+# "paradise-enough", "paradise-enough1", "paradise-enough2" (finite, shared GS radios).
+PARADISE_RULES: dict[str, GsRadios] = {
+    rule.suite: rule for rule in (parse_gs_radios(text) for text in SUITE_RULES)
+}
 
 SUITES: dict[str, Callable[[int], list[dict[str, Any]]]] = {
     "small": _small,
-    "paradise": _paradise,
+    **{name: _paradise(rule) for name, rule in PARADISE_RULES.items()},
 }
 
 
-def generate_suite(name: str, seed: int = 1) -> list[dict[str, Any]]:
-    """The instance documents of a suite, each validated as an instance.
+def paradise_variant(name: str, gs_radios: GsRadios | None) -> GsRadios:
+    """The GS radio rule of suite ``name`` given ``--gs-radios`` (``None``: the suite's own).
 
     Raises
     ------
     InputError
-        For an unknown suite name.
+        When a rule is given for a suite other than the paradise ones.
+    """
+    if name not in PARADISE_RULES:
+        known = ", ".join(PARADISE_RULES)
+        problem = f"applies to the paradise suites only ({known}), not {name!r}"
+        raise InputError("<argument>", "--gs-radios", problem)
+    return PARADISE_RULES[name] if gs_radios is None else gs_radios
+
+
+def generate_suite(
+    name: str, seed: int = 1, gs_radios: GsRadios | None = None
+) -> list[dict[str, Any]]:
+    """The instance documents of a suite, each validated as an instance.
+
+    Parameters
+    ----------
+    name
+        A suite of :data:`SUITES`.
+    seed
+        The suite's seed.
+    gs_radios
+        A GS radio rule replacing a paradise suite's own (``None``: the suite as registered).
+        The documents then belong to the suite ``gs_radios.suite``.
+
+    Raises
+    ------
+    InputError
+        For an unknown suite name, or a rule for a suite other than the paradise ones.
     """
     if name not in SUITES:
         known = ", ".join(SUITES)
         raise InputError("<argument>", "SUITE", f"unknown suite {name!r} (known: {known})")
-    documents = SUITES[name](seed)
+    if gs_radios is None:
+        documents = SUITES[name](seed)
+    else:
+        documents = _paradise(paradise_variant(name, gs_radios))(seed)
     for document in documents:
         instance_from_document(document, source=document["name"])
     return documents
@@ -64,12 +109,18 @@ def _write(path: Path, text: str) -> None:
 
 
 def write_suite(
-    name: str, documents: list[dict[str, Any]], out: str | os.PathLike[str], seed: int
+    name: str,
+    documents: list[dict[str, Any]],
+    out: str | os.PathLike[str],
+    seed: int,
+    arguments: str | None = None,
 ) -> Path:
     """Write every instance file, then ``suite.json``; return the manifest's path.
 
     Files that already hold exactly what would be written are left untouched (bytes and
-    modification time), so regenerating a committed suite changes nothing.
+    modification time), so regenerating a committed suite changes nothing. The manifest's
+    ``command`` is ``skyhaul generate ARGUMENTS --out OUT --seed SEED``, where ``arguments``
+    (default: ``name``) choose the suite, e.g. ``paradise --gs-radios 4``.
     """
     folder = Path(out)
     if folder.exists() and not folder.is_dir():
@@ -85,7 +136,7 @@ def write_suite(
         "version": 1,
         "suite": name,
         "seed": seed,
-        "command": f"skyhaul generate {name} --out {folder.as_posix()} --seed {seed}",
+        "command": f"skyhaul generate {arguments or name} --out {folder.as_posix()} --seed {seed}",
         "instances": files,
     }
     target = folder / "suite.json"

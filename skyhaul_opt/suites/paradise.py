@@ -13,15 +13,26 @@ from the GS and 30 m from each other.
 Every (zone, topology, size) instance is an independent draw from
 ``numpy.random.default_rng((seed, zone, topology, size))`` with zone and topology counted from
 1; the zones come from ``default_rng((seed, 0))``.
+
+The GS's radios follow a rule (:func:`parse_gs_radios`): ``unlimited`` (the ``paradise``
+suite), ``enough`` (``ceil(total demand / cap)`` evenly spaced radios, the cap being the radio
+profile's), ``enough+K`` (K more) or a fixed ``N``. The rule only sets ``ground_station`` (and
+the name and description): the draws are the same for every rule.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
+
+from skyhaul_opt.capacity import load_bundled_profile
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.instance.schema import MAX_RADIOS
+from skyhaul_opt.validation import show_text
 
 BOX_M = (6000.0, 8000.0)  # east-west, north-south extent
 ZONES = 14
@@ -32,6 +43,101 @@ LLOYD_ITERATIONS = 3
 DEMAND_MBPS = (100, 1000)
 MIN_RADIUS_M = 50.0
 MIN_GAP_M = 30.0
+PROFILE = "wap60g-paper"
+
+
+@dataclass(frozen=True)
+class GsRadios:
+    """A rule for the GS's radio count: ``unlimited``, ``enough``, ``enough+K`` or ``N``.
+
+    Parameters
+    ----------
+    kind
+        ``"unlimited"``, ``"enough"`` or ``"fixed"``.
+    count
+        K for ``enough`` (0 for plain ``enough``), N for ``fixed``; 0 for ``unlimited``.
+    """
+
+    kind: Literal["unlimited", "enough", "fixed"]
+    count: int = 0
+
+    @property
+    def text(self) -> str:
+        """The rule as written on the command line (``enough+1``)."""
+        if self.kind == "enough":
+            return f"enough+{self.count}" if self.count else "enough"
+        return str(self.count) if self.kind == "fixed" else "unlimited"
+
+    @property
+    def suite(self) -> str:
+        """The name of the suite this rule makes (``paradise-enough1``, ``paradise-gs4``)."""
+        if self.kind == "enough":
+            return f"paradise-enough{self.count or ''}"
+        return f"paradise-gs{self.count}" if self.kind == "fixed" else "paradise"
+
+    @property
+    def arguments(self) -> str:
+        """The ``skyhaul generate`` arguments that choose this rule's suite."""
+        if self.text in SUITE_RULES:
+            return self.suite
+        return f"paradise --gs-radios {self.text}"
+
+    def radios(self, total_mbps: float, cap_mbps: float) -> int | str:
+        """The GS's ``radios`` for an instance whose demands sum to ``total_mbps``."""
+        if self.kind == "unlimited":
+            return "unlimited"
+        if self.kind == "fixed":
+            return self.count
+        return max(1, math.ceil(total_mbps / cap_mbps)) + self.count
+
+
+UNLIMITED = GsRadios("unlimited")
+SUITE_RULES = ("unlimited", "enough", "enough+1", "enough+2")
+"""The rules registered as suites of their own: ``paradise``, ``paradise-enough``, ..."""
+
+_RULE = re.compile(r"(unlimited)|enough(?:\+([0-9]+))?|([0-9]+)")
+
+
+def parse_gs_radios(text: str) -> GsRadios:
+    """Parse a GS radio rule: ``unlimited``, ``enough``, ``enough+K`` or ``N``.
+
+    Parameters
+    ----------
+    text
+        The rule; K is an integer in 1..63 and N in 1..64 (the instance format's radio limit).
+
+    Returns
+    -------
+    GsRadios
+        The rule.
+
+    Raises
+    ------
+    ValueError
+        With a one-line message saying what is wrong with ``text``.
+    """
+    match = _RULE.fullmatch(text)
+    if match is None:
+        raise ValueError(
+            f"must be unlimited, enough, enough+K or N (K, N positive integers),"
+            f" got {show_text(text)!r}"
+        )
+    if match[1]:
+        return UNLIMITED
+    if match[3] is not None:
+        return GsRadios("fixed", _bounded(match[3], "N", MAX_RADIOS, text))
+    if match[2] is None:
+        return GsRadios("enough")
+    return GsRadios("enough", _bounded(match[2], "K in enough+K", MAX_RADIOS - 1, text))
+
+
+def _bounded(digits: str, what: str, most: int, text: str) -> int:
+    """``int(digits)`` if it lies in 1..most, else a ValueError quoting ``text``."""
+    # no int() of a huge string (it is slow); more than 3 digits is out of range anyway
+    value = int(digits) if len(digits) <= 3 else most + 1
+    if not 1 <= value <= most:
+        raise ValueError(f"{what} must lie in 1..{most}, got {show_text(text)!r}")
+    return value
 
 
 @dataclass(frozen=True)
@@ -104,30 +210,99 @@ def _applications(rng: np.random.Generator, zones: Zones, zone: int, count: int)
     return apps
 
 
-def paradise_document(seed: int, zones: Zones, zone: int, topology: int, size: int) -> dict:
-    """One instance: ``size`` applications in ``zone`` around the GS at its centroid."""
+def profile_cap_mbps() -> float:
+    """The cap (Mbps) of one radio of the suite's profile, :data:`PROFILE`."""
+    return load_bundled_profile(PROFILE).cap
+
+
+def _gs_text(rule: GsRadios, radios: int | str, total_mbps: int, cap_mbps: float) -> str:
+    """How the description states the GS's radios."""
+    if rule.kind == "unlimited":
+        return "unlimited GS"
+    if rule.kind == "fixed":
+        return f"GS radios {rule.text}: {radios} evenly spaced"
+    extra = f" + {rule.count}" if rule.count else ""
+    return (
+        f"GS radios {rule.text}: ceil({total_mbps} / {cap_mbps:g} Mbps){extra}"
+        f" = {radios} evenly spaced"
+    )
+
+
+def paradise_document(
+    seed: int,
+    zones: Zones,
+    zone: int,
+    topology: int,
+    size: int,
+    gs_radios: GsRadios = UNLIMITED,
+    cap_mbps: float | None = None,
+) -> dict:
+    """One instance: ``size`` applications in ``zone`` around the GS at its centroid.
+
+    Parameters
+    ----------
+    seed, zones, zone, topology, size
+        The suite's seed and zones, and which instance (zone and topology from 0).
+    gs_radios
+        The GS radio rule; it changes only ``ground_station``, the name and the description.
+    cap_mbps
+        The profile's cap for the ``enough`` rules (default: read from :data:`PROFILE`).
+
+    Returns
+    -------
+    dict
+        The instance document.
+
+    Raises
+    ------
+    InputError
+        When the rule gives the GS more radios than the instance format allows.
+    """
     rng = np.random.default_rng((seed, zone + 1, topology + 1, size))
     cx, cy = zones.centroids[zone]
+    name = f"{gs_radios.suite}-z{zone + 1:02d}-t{topology + 1:02d}-a{size:02d}"
+    applications = _applications(rng, zones, zone, size)
+    total = sum(a["demand_mbps"] for a in applications)
+    cap = profile_cap_mbps() if cap_mbps is None else cap_mbps
+    radios = gs_radios.radios(total, cap)
+    if isinstance(radios, int) and radios > MAX_RADIOS:
+        problem = f"{gs_radios.text} gives {radios} GS radios for {name}, more than {MAX_RADIOS}"
+        raise InputError("<argument>", "--gs-radios", problem)
     return {
-        "name": f"paradise-z{zone + 1:02d}-t{topology + 1:02d}-a{size:02d}",
+        "name": name,
         "description": (
-            f"skyhaul generate paradise --seed {seed}: synthetic zone {zone + 1} of 14"
-            f" ({zones.area_km2(zone):.2f} km^2, GS at its centroid {cx:.0f} m E,"
+            f"skyhaul generate {gs_radios.arguments} --seed {seed}: synthetic zone {zone + 1}"
+            f" of 14 ({zones.area_km2(zone):.2f} km^2, GS at its centroid {cx:.0f} m E,"
             f" {cy:.0f} m N of the box's SW corner), topology {topology + 1}, {size}"
-            " applications; 3-radio relays, unlimited GS, demands 100-1000 Mbps"
+            f" applications; 3-radio relays, {_gs_text(gs_radios, radios, total, cap)},"
+            " demands 100-1000 Mbps"
         ),
-        "radio_profile": "wap60g-paper",
-        "ground_station": {"radios": "unlimited"},
+        "radio_profile": PROFILE,
+        "ground_station": {"radios": radios},
         "relays": {"radios": 3},
-        "applications": _applications(rng, zones, zone, size),
+        "applications": applications,
     }
 
 
-def paradise_documents(seed: int = 1) -> list[dict[str, Any]]:
-    """All 420 instances of the ``paradise`` suite, in a fixed order."""
+def paradise_documents(seed: int = 1, gs_radios: GsRadios = UNLIMITED) -> list[dict[str, Any]]:
+    """All 420 instances of a paradise suite, in a fixed order.
+
+    Parameters
+    ----------
+    seed
+        The suite's seed: it fixes the zones and every draw.
+    gs_radios
+        The GS radio rule (default ``unlimited``: the ``paradise`` suite).
+
+    Returns
+    -------
+    list[dict]
+        The instance documents, by size, then zone, then topology.
+    """
     zones = make_zones(seed)
+    cap = profile_cap_mbps()
     return [
-        paradise_document(seed, zones, zone, topology, size)
+        paradise_document(seed, zones, zone, topology, size, gs_radios, cap)
         for size in SIZES
         for zone in range(ZONES)
         for topology in range(TOPOLOGIES)

@@ -2,25 +2,35 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import json
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
+from skyhaul_opt.capacity import load_bundled_profile
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.fileio import dumps_json
 from skyhaul_opt.instance import instance_from_document
+from skyhaul_opt.suites import SUITES, generate_suite, write_suite
+from skyhaul_opt.suites import paradise as paradise_module
 from skyhaul_opt.suites.paradise import (
     BOX_M,
     RASTER_M,
     SIZES,
+    SUITE_RULES,
     TOPOLOGIES,
     ZONES,
+    GsRadios,
     make_zones,
     paradise_document,
     paradise_documents,
+    parse_gs_radios,
 )
 
 NAME = re.compile(r"paradise-z(\d\d)-t(\d\d)-a(\d\d)")
@@ -165,3 +175,188 @@ def test_every_document_is_a_valid_instance(documents):
         assert instance.name == document["name"]
         assert len(instance.applications) == len(document["applications"])
         assert instance.relay_radios.count == 3 and instance.ground_station.unlimited
+
+
+# --- the GS radio rule and the finite-GS variants ---------------------------------------------
+
+ROOT = Path(__file__).resolve().parents[2]
+VARIANTS = {"paradise-enough": 0, "paradise-enough1": 1, "paradise-enough2": 2}
+
+
+@pytest.fixture(scope="module")
+def variants():
+    """The 420 documents of each finite-GS suite, seed 1, by suite name (about 4.5 s)."""
+    return {name: generate_suite(name, 1) for name in VARIANTS}
+
+
+@pytest.mark.parametrize(
+    ("text", "rule", "suite"),
+    [
+        ("unlimited", GsRadios("unlimited"), "paradise"),
+        ("enough", GsRadios("enough"), "paradise-enough"),
+        ("enough+1", GsRadios("enough", 1), "paradise-enough1"),
+        ("enough+2", GsRadios("enough", 2), "paradise-enough2"),
+        ("enough+63", GsRadios("enough", 63), "paradise-enough63"),
+        ("1", GsRadios("fixed", 1), "paradise-gs1"),
+        ("4", GsRadios("fixed", 4), "paradise-gs4"),
+        ("64", GsRadios("fixed", 64), "paradise-gs64"),
+    ],
+)
+def test_the_rule_parser_reads_every_form(text, rule, suite):
+    """unlimited, enough, enough+K and N parse to their rule, text and suite name."""
+    parsed = parse_gs_radios(text)
+    assert parsed == rule
+    assert parsed.text == text and parsed.suite == suite
+    assert parse_gs_radios(parsed.text) == parsed
+
+
+@pytest.mark.parametrize(
+    ("text", "problem"),
+    [
+        ("", "must be unlimited, enough, enough+K or N"),
+        ("Enough", "must be unlimited, enough, enough+K or N"),
+        (" enough", "must be unlimited, enough, enough+K or N"),
+        ("enough+", "must be unlimited, enough, enough+K or N"),
+        ("enough-1", "must be unlimited, enough, enough+K or N"),
+        ("enough+1.5", "must be unlimited, enough, enough+K or N"),
+        ("2.0", "must be unlimited, enough, enough+K or N"),
+        ("-3", "must be unlimited, enough, enough+K or N"),
+        ("\u0663", "must be unlimited, enough, enough+K or N"),  # an Arabic-Indic digit 3
+        ("enough+0", "K in enough+K must lie in 1..63"),
+        ("enough+64", "K in enough+K must lie in 1..63"),
+        ("0", "N must lie in 1..64"),
+        ("65", "N must lie in 1..64"),
+        ("9" * 5000, "N must lie in 1..64"),
+    ],
+)
+def test_the_rule_parser_refuses_bad_text_with_a_clear_message(text, problem):
+    """Bad rules raise ValueError: one line saying what is allowed and quoting the text."""
+    with pytest.raises(ValueError) as caught:
+        parse_gs_radios(text)
+    message = str(caught.value)
+    assert message.startswith(problem) and "got " in message and "\n" not in message
+    assert len(message) < 120  # a huge text is cut, not echoed
+
+
+def test_the_registered_suites_are_the_documented_rules():
+    """SUITES holds paradise and its three finite variants, each named after its rule."""
+    assert SUITE_RULES == ("unlimited", "enough", "enough+1", "enough+2")
+    assert {"paradise", *VARIANTS} <= set(SUITES)
+    assert [parse_gs_radios(r).suite for r in SUITE_RULES] == ["paradise", *VARIANTS]
+    assert [parse_gs_radios(r).arguments for r in SUITE_RULES] == ["paradise", *VARIANTS]
+    assert parse_gs_radios("enough+3").arguments == "paradise --gs-radios enough+3"
+    assert parse_gs_radios("4").arguments == "paradise --gs-radios 4"
+
+
+def test_variants_differ_from_paradise_only_in_the_gs_name_and_description(documents, variants):
+    """Instance for instance, every key but ground_station, name and description is equal."""
+    for suite, docs in variants.items():
+        assert len(docs) == len(documents) == 420
+        for plain, variant in zip(documents, docs, strict=True):
+            assert variant["name"] == plain["name"].replace("paradise", suite, 1)
+            same = set(plain) - {"ground_station", "name", "description"}
+            assert set(variant) == set(plain)
+            assert list(variant) == list(plain)  # same key order in the file, too
+            assert {k: variant[k] for k in same} == {k: plain[k] for k in same}
+
+
+def test_m_is_ceil_of_total_demand_over_the_profile_cap_plus_k(variants):
+    """ground_station.radios = ceil(sum of demands / wap60g-paper cap) + K, K = 0, 1, 2."""
+    cap = load_bundled_profile("wap60g-paper").cap
+    assert paradise_module.profile_cap_mbps() == cap
+    for suite, extra in VARIANTS.items():
+        for document in variants[suite]:
+            total = sum(a["demand_mbps"] for a in document["applications"])
+            assert document["ground_station"] == {"radios": math.ceil(total / cap) + extra}
+            # the M - K radios of "enough" cover the demand, one fewer would not
+            assert (document["ground_station"]["radios"] - extra) * cap >= total
+            assert (document["ground_station"]["radios"] - extra - 1) * cap < total
+
+
+def test_the_cap_is_read_from_the_profile_registry(zones, monkeypatch):
+    """With a profile whose cap is 2000 Mbps, enough gives ceil(total / 2000) radios."""
+    real = load_bundled_profile("wap60g-paper")
+    looked_up = []
+
+    def fake(name):
+        looked_up.append(name)
+        return dataclasses.replace(real, cap=2000.0)
+
+    monkeypatch.setattr(paradise_module, "load_bundled_profile", fake)
+    document = paradise_document(1, zones, 2, 3, 20, parse_gs_radios("enough"))
+    total = sum(a["demand_mbps"] for a in document["applications"])
+    assert looked_up == ["wap60g-paper"]
+    assert document["ground_station"] == {"radios": math.ceil(total / 2000)}
+    assert f"ceil({total} / 2000 Mbps) = {math.ceil(total / 2000)}" in document["description"]
+
+
+def test_variant_names_are_unique_and_descriptions_give_the_rule_and_m(variants):
+    """Names {suite}-zZZ-tTT-aAA, unique per suite; the description states the rule and M."""
+    for suite, extra in VARIANTS.items():
+        docs = variants[suite]
+        assert len({d["name"] for d in docs}) == 420
+        rule = "enough" if extra == 0 else f"enough+{extra}"
+        plus = f" + {extra}" if extra else ""
+        for document in docs:
+            assert re.fullmatch(rf"{suite}-z\d\d-t\d\d-a\d\d", document["name"])
+            total = sum(a["demand_mbps"] for a in document["applications"])
+            m = document["ground_station"]["radios"]
+            text = document["description"]
+            assert text.startswith(f"skyhaul generate {suite} --seed 1:")
+            assert f"GS radios {rule}: ceil({total} / 1000 Mbps){plus} = {m} evenly" in text
+
+
+def test_variant_instances_have_m_evenly_spaced_gs_radios(variants):
+    """Each variant builds an instance whose GS has M radios at 360/M degree spacing."""
+    for docs in variants.values():
+        for document in docs[::7]:
+            m = document["ground_station"]["radios"]
+            gs = instance_from_document(document, source=document["name"]).ground_station
+            assert gs.count == m and not gs.unlimited
+            assert np.allclose(gs.offsets, [2 * math.pi * k / m for k in range(m)])
+
+
+def test_a_fixed_rule_gives_n_radios_to_every_instance(zones):
+    """Rule N: {"radios": N} whatever the demand, and the same applications as paradise."""
+    for size in SIZES:
+        plain = paradise_document(1, zones, 5, 2, size)
+        fixed = paradise_document(1, zones, 5, 2, size, parse_gs_radios("7"))
+        assert fixed["ground_station"] == {"radios": 7}
+        assert fixed["applications"] == plain["applications"]
+        assert fixed["name"] == plain["name"].replace("paradise", "paradise-gs7")
+        assert "skyhaul generate paradise --gs-radios 7 --seed 1:" in fixed["description"]
+        assert "GS radios 7: 7 evenly spaced" in fixed["description"]
+
+
+def test_a_rule_giving_more_radios_than_the_format_allows_is_an_input_error(zones):
+    """enough+55 on a 20-application draw needs more than 64 radios: InputError, --gs-radios."""
+    with pytest.raises(InputError) as caught:
+        paradise_document(1, zones, 0, 0, 20, parse_gs_radios("enough+55"))
+    assert caught.value.path == "--gs-radios"
+    assert "more than 64" in caught.value.problem
+
+
+@pytest.mark.parametrize("suite", ["paradise", *VARIANTS])
+def test_the_committed_folder_equals_a_regeneration(
+    suite, documents, variants, tmp_path, monkeypatch
+):
+    """instances/SUITE holds exactly what the generator writes today, byte for byte."""
+    monkeypatch.chdir(tmp_path)
+    docs = documents if suite == "paradise" else variants[suite]
+    write_suite(suite, docs, f"instances/{suite}", 1)
+    committed, fresh = ROOT / "instances" / suite, tmp_path / "instances" / suite
+    written = sorted(p.name for p in fresh.iterdir())
+    assert written == sorted(p.name for p in committed.iterdir())
+    assert len(written) == 421
+    for name in written:
+        assert (committed / name).read_bytes() == (fresh / name).read_bytes(), name
+
+
+def test_the_unlimited_rule_keeps_the_paradise_documents(zones, documents):
+    """paradise_document with the explicit unlimited rule is the paradise suite's instance."""
+    unlimited = parse_gs_radios("unlimited")
+    for index in (0, 150, 419):
+        zone, topology, size = parse(documents[index])
+        assert paradise_document(1, zones, zone, topology, size, unlimited) == documents[index]
+    committed = ROOT / "instances" / "paradise" / "paradise-z01-t01-a05.json"
+    assert dumps_json(documents[0]) == committed.read_text()
