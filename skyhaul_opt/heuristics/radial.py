@@ -27,6 +27,7 @@ import numpy as np
 from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
 from skyhaul_opt.geometry import TWO_PI, sector_boundaries, serving_radio
 from skyhaul_opt.heuristics.clock import STOPPED, RunClock
+from skyhaul_opt.heuristics.gs_yaw_search import YawOutcome, cached_search
 from skyhaul_opt.heuristics.sector_planner import ChainPlan, SectorPlanner
 from skyhaul_opt.heuristics.spacing import make_room
 from skyhaul_opt.heuristics.zigzag import (
@@ -128,7 +129,9 @@ def sectors_at(instance: Instance, yaw: float) -> dict[str, int]:
     return {a.id: int(r) for a, r in zip(instance.applications, radio, strict=True)}
 
 
-def plan_at(instance: Instance, yaw: float, target: float) -> tuple[dict, dict] | None:
+def plan_at(
+    instance: Instance, yaw: float, target: float, memo: bool = True
+) -> tuple[dict, dict] | None:
     """Chain plans of all sessions at one GS yaw, or ``None`` when a sector cannot be served."""
     delta = half_turn(instance.relay_radios)
     sector = sectors_at(instance, yaw)
@@ -146,7 +149,7 @@ def plan_at(instance: Instance, yaw: float, target: float) -> tuple[dict, dict] 
                 plans[app.id] = single[0]
             continue
         boresight = yaw + float(layout.offsets_array[radio])
-        found = SectorPlanner(instance, apps, boresight, target, delta).plan()
+        found = SectorPlanner(instance, apps, boresight, target, delta, memo).plan()
         if found is None:
             return None
         plans.update({a.id: p for a, p in zip(apps, found, strict=True)})
@@ -265,11 +268,74 @@ def realize(instance: Instance, yaw: float, plans: dict[str, ChainPlan], target:
     return None
 
 
+def evaluate_yaw(
+    instance: Instance, yaw: float, target: float, best_count: int | None, memo: bool = True
+) -> YawOutcome | None:
+    """Plan, realize and verify one GS yaw; ``None`` when it yields no configuration.
+
+    A plan that needs more relays than ``best_count`` is given up before it is realized (the
+    repairs only add relays). ``memo=False`` plans without the planner's share memo, as the
+    search did before it (kept for the side-by-side benchmark).
+    """
+    planned = plan_at(instance, yaw, target, memo)
+    if planned is None:
+        return None
+    plans, sector = planned
+    if best_count is not None and sum(p.relays for p in plans.values()) > best_count:
+        return None
+    realized = realize(instance, yaw, plans, target)
+    if realized is None or not keeps_margins(instance, realized[0]):
+        return None
+    configuration, final_plans, report = realized
+    key = (configuration.relay_count, -report.lam, yaw)
+    return YawOutcome(key, (configuration, final_plans, sector, report.lam))
+
+
+def exhaustive_search(
+    instance: Instance, yaws: list[float], target: float, clock: RunClock
+) -> tuple[YawOutcome | None, int]:
+    """Every yaw in the order of its single-session bound: the search before the cache.
+
+    Kept reachable (``radial_step(..., search="exhaustive")``) so that the benchmark measures
+    the cached search against it side by side; both return the same configuration.
+    """
+    bounds = []
+    for k, yaw in enumerate(yaws):
+        if clock.expired():
+            break
+        bounds.append((relays_lower_bound(instance, yaw, target), yaw))
+        if clock.due():
+            clock.report(f"radial: relay bounds of GS yaws {k + 1}/{len(yaws)}")
+    # yaws left without a bound at the time limit follow, tried only while none has worked
+    order = sorted(bounds) + [(-1, yaw) for yaw in yaws[len(bounds) :]]
+    best: YawOutcome | None = None
+    evaluated = 0
+    for bound, yaw in order:
+        if best is not None and bound > best.key[0]:
+            break  # no later yaw can use fewer relays than the best one found
+        if best is not None and clock.expired():
+            break
+        if clock.due():
+            found = "none yet" if best is None else f"{best.key[0]} relays"
+            clock.report(f"radial: GS yaw {evaluated}/{len(order)} planned, best {found}")
+        outcome = evaluate_yaw(
+            instance, yaw, target, None if best is None else best.key[0], memo=False
+        )
+        evaluated += 1
+        if outcome is not None and (best is None or outcome.key < best.key):
+            best = outcome
+    return best, evaluated
+
+
+SEARCHES = ("cached", "exhaustive")
+
+
 def radial_step(
     instance: Instance,
     target: float = 1.0,
     yaw_step_deg: float = 1.0,
     clock: RunClock | None = None,
+    search: str = "cached",
 ):
     """Run the radial step.
 
@@ -284,57 +350,30 @@ def radial_step(
     clock
         Time limit and progress lines. At the limit the search stops and keeps the best
         yaw verified so far (``stopped`` is then set); while none is verified it goes on.
+    search
+        ``"cached"`` (:mod:`.gs_yaw_search`, the default) or ``"exhaustive"`` (every yaw, the
+        search before the cache); both return the same configuration.
 
     Returns
     -------
     RadialResult or None
         ``None`` when no GS yaw gives a verified configuration (in the time allowed).
     """
+    if search not in SEARCHES:
+        raise ValueError(f"unknown GS yaw search {search!r} (known: {', '.join(SEARCHES)})")
     clock = clock or RunClock()
     yaws = [float(y) for y in yaw_candidates(instance, yaw_step_deg)]
-    bounds = []
-    for k, yaw in enumerate(yaws):
-        if clock.expired():
-            break
-        bounds.append((relays_lower_bound(instance, yaw, target), yaw))
-        if clock.due():
-            clock.report(f"radial: relay bounds of GS yaws {k + 1}/{len(yaws)}")
-    # yaws left without a bound at the time limit follow, tried only while none has worked
-    order = sorted(bounds) + [(-1, yaw) for yaw in yaws[len(bounds) :]]
-    best = None
-    evaluated = 0
-    for bound, yaw in order:
-        if best is not None and bound > best[0]:
-            break  # no later yaw can use fewer relays than the best one found
-        if best is not None and clock.expired():
-            break
-        if clock.due():
-            found = "none yet" if best is None else f"{best[0]} relays"
-            clock.report(f"radial: GS yaw {evaluated}/{len(order)} planned, best {found}")
-        planned = plan_at(instance, yaw, target)
-        evaluated += 1
-        if planned is None:
-            continue
-        plans, sector = planned
-        if best is not None and sum(p.relays for p in plans.values()) > best[0]:
-            continue
-        realized = realize(instance, yaw, plans, target)
-        if realized is None or not keeps_margins(instance, realized[0]):
-            continue
-        configuration, final_plans, report = realized
-        key = (configuration.relay_count, -report.lam, yaw)
-        if best is None or key < best[1]:
-            best = (
-                configuration.relay_count,
-                key,
-                configuration,
-                yaw,
-                final_plans,
-                sector,
-                report.lam,
-            )
+    if search == "exhaustive" or instance.ground_station.unlimited:
+        best, evaluated = exhaustive_search(instance, yaws, target, clock)
+    else:
+
+        def evaluate(yaw: float, best_count: int | None) -> YawOutcome | None:
+            return evaluate_yaw(instance, yaw, target, best_count)
+
+        best, stats = cached_search(instance, yaws, target, evaluate, clock)
+        evaluated = stats.planned
     if best is None:
         return None
-    _, _, configuration, yaw, plans, sector, lam = best
+    configuration, plans, sector, lam = best.value
     stopped = STOPPED if clock.stopped else None
-    return RadialResult(configuration, yaw, plans, sector, lam, evaluated, stopped)
+    return RadialResult(configuration, best.key[2], plans, sector, lam, evaluated, stopped)

@@ -53,6 +53,7 @@ class SectorPlanner:
         boresight: float | None,
         target: float,
         delta: float,
+        memo: bool = True,
     ) -> None:
         self.instance = instance
         self.apps = apps
@@ -61,6 +62,8 @@ class SectorPlanner:
         profile = instance.profile
         self.loads = np.array([target * instance.app_load(a.id) for a in apps])
         self.reach = np.asarray(safe_range(profile, self.loads), dtype=float)
+        # the repairs re-read every share after each change: memoized, each is computed once
+        self._share_memo: dict[tuple[int, int, int], float] | None = {} if memo else None
 
     def side(self, app: Application) -> int:
         """Bend the first segment towards the boresight (smaller GS angle)."""
@@ -85,14 +88,20 @@ class SectorPlanner:
 
         A first hop without the capacity margin above the threshold counts as no link.
         """
-        out = np.empty(len(plans))
-        profile = self.instance.profile
-        for k, (app, plan) in enumerate(zip(self.apps, plans, strict=True)):
-            length, alpha = self.first_hop(app, plan)
-            raw = float(profile.raw(length, math.degrees(alpha), 0.0))
-            capacity = float(planned_capacity(profile, raw))
-            out[k] = self.loads[k] / capacity if capacity > 0 else math.inf
-        return out
+        return np.array([self.share(k, plan) for k, plan in enumerate(plans)], dtype=float)
+
+    def share(self, k: int, plan: ChainPlan) -> float:
+        """GS radio time chain ``k``'s first hop needs under ``plan`` (memoized per plan)."""
+        key = (k, plan.hops, plan.side)
+        found = None if self._share_memo is None else self._share_memo.get(key)
+        if found is None:
+            length, alpha = self.first_hop(self.apps[k], plan)
+            raw = float(self.instance.profile.raw(length, math.degrees(alpha), 0.0))
+            capacity = float(planned_capacity(self.instance.profile, raw))
+            found = self.loads[k] / capacity if capacity > 0 else math.inf
+            if self._share_memo is not None:
+                self._share_memo[key] = found
+        return found
 
     def interior_ok(self, k: int, plan: ChainPlan) -> bool:
         """Every later hop (aligned) carries the load."""
