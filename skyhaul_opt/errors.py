@@ -56,3 +56,36 @@ class NoSolutionError(SkyhaulError):
     """A solver finished without a configuration that the verifier accepts."""
 
     exit_code = 3
+
+
+class TargetNotMetError(NoSolutionError):
+    """A solver reached a lower ``lambda`` than the target: its best configuration comes along.
+
+    Exit code 3 like :class:`NoSolutionError` (the target is not met), but the caller gets the
+    best configuration found: ``output`` (a
+    :class:`~skyhaul_opt.configuration.model.SolverOutput`) from the solver, and, once
+    :func:`skyhaul_opt.solve.solve` has verified it, ``solution`` and ``report``.
+
+    Parameters
+    ----------
+    message
+        The one-line message: the target, the best ``lambda`` reached and the bound on it.
+    output
+        The solver's best configuration, with its parameters and statistics.
+    """
+
+    def __init__(self, message: str, output=None) -> None:
+        super().__init__(message)
+        self.output = output
+        self.solution = None
+        self.report = None
+
+    def __reduce__(self):
+        # picklable across a process pool: the verified parts travel with it
+        return (_rebuild_target_not_met, (str(self), self.output, self.solution, self.report))
+
+
+def _rebuild_target_not_met(message, output, solution, report) -> TargetNotMetError:
+    error = TargetNotMetError(message, output)
+    error.solution, error.report = solution, report
+    return error

@@ -10,8 +10,9 @@ import math
 import time
 from typing import Any
 
+from skyhaul_opt.bounds import gs_capacity_bound
 from skyhaul_opt.configuration.model import Solution
-from skyhaul_opt.errors import InputError, NoSolutionError
+from skyhaul_opt.errors import InputError, NoSolutionError, TargetNotMetError
 from skyhaul_opt.instance.feasibility import check_sessions_feasible
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.methods import METHODS, get_method
@@ -28,6 +29,46 @@ def json_safe(value: Any) -> Any:
     if isinstance(value, list | tuple):
         return [json_safe(v) for v in value]
     return value
+
+
+def _verified_best(
+    instance: Instance, method: str, target: float, error: TargetNotMetError, elapsed: float
+) -> NoSolutionError:
+    """The solver's best configuration below the target, verified, in a one-line error.
+
+    The message names the target, the best verified ``lambda`` and its relays, and the GS
+    capacity bound (:func:`skyhaul_opt.bounds.gs_capacity_bound`), which tells "proven
+    unreachable" from "not found". A configuration the verifier rejects is no result.
+    """
+    output = error.output
+    report = verify(instance, output.configuration, target=0.0)
+    if not report.feasible:
+        reasons = "; ".join(report.reasons)
+        return NoSolutionError(f"{error}; its best configuration is rejected: {reasons}")
+    bound = gs_capacity_bound(instance)
+    verdict = "proven unreachable" if bound.proves_unreachable(target) else "not proven unreachable"
+    statistics = {
+        "solve_seconds": elapsed,
+        **output.statistics,
+        "gs_capacity_bound": bound.lam,
+        "gs_capacity_limit": bound.limit,
+    }
+    solution = Solution(
+        instance=instance.name,
+        configuration=output.configuration,
+        method=method,
+        target_lambda=target,
+        parameters=json_safe(output.parameters),
+        metrics=json_safe(report.metrics()),
+        statistics=json_safe(statistics),
+    )
+    best = TargetNotMetError(
+        f"{error}; best verified: lambda {report.lam:.4f} with"
+        f" {output.configuration.relay_count} relays; {bound.describe()}: {verdict}",
+        output,
+    )
+    best.solution, best.report = solution, report
+    return best
 
 
 def solve(
@@ -69,6 +110,9 @@ def solve(
     InfeasibleInstanceError
         When a session is infeasible whatever the configuration, or the chain bound exceeds
         ``relays.max_fleet`` (checked before solving).
+    TargetNotMetError
+        When the method reaches a lower ``lambda`` than the target: the error carries the
+        verified best configuration (``solution``, ``report``); exit code 3.
     NoSolutionError
         When the verifier rejects what the solver returned.
     """
@@ -91,7 +135,10 @@ def solve(
     if not entry.timed:  # one bounded pass: nothing to stop or report
         options.pop("time_limit", None)
         options.pop("progress", None)
-    output = entry.run(instance, target, **options)
+    try:
+        output = entry.run(instance, target, **options)
+    except TargetNotMetError as error:
+        raise _verified_best(instance, method, target, error, time.perf_counter() - start) from None
     elapsed = time.perf_counter() - start
     report = verify(instance, output.configuration, target=target)
     if not report.feasible:

@@ -3,7 +3,10 @@
 Per instance, Steiner-MST (which ignores demands: its traffic satisfaction is whatever the
 verifier measures), MaxCap, Air-Part and SkyHaul's two-step (all three at ``lambda = 1``) run
 through the verifier; the rows record relays, ``lambda`` and the traffic satisfaction (net
-max-min fair throughput over net demand, the paper's metric).
+max-min fair throughput over net demand, the paper's metric). A method that cannot reach
+``lambda = 1`` is recorded as ``"target not met"`` with its best verified configuration, and
+every row carries the instance's GS capacity bound (:func:`skyhaul_opt.bounds.gs_capacity_bound`),
+so that the report can tell "proven unreachable" from "not found".
 """
 
 from __future__ import annotations
@@ -13,16 +16,18 @@ from pathlib import Path
 
 from skyhaul_opt.benchmarking.runner import TaskResult
 from skyhaul_opt.benchmarking.tasks import run_method
+from skyhaul_opt.bounds import gs_capacity_bound
 from skyhaul_opt.instance import read_instance
 
 METHODS = ("steiner-mst", "maxcap", "air-part", "two-step")
-FIELDS = ("instance", "apps", "method", "status", "relays", "lambda", "satisfaction")
+FIELDS = ("instance", "apps", "method", "status", "relays", "lambda", "satisfaction", "bound")
 TIME_FIELDS = ("method", "seconds")
 
 
 def sim_task(path: Path) -> TaskResult:
     """The four methods of the paper's simulation on one instance."""
     instance = read_instance(path)
+    bound = gs_capacity_bound(instance).lam
     rows, times = [], []
     for method in METHODS:
         run = run_method(instance, method, None if method == "steiner-mst" else 1.0)
@@ -35,6 +40,7 @@ def sim_task(path: Path) -> TaskResult:
                 "relays": run.relays,
                 "lambda": run.lam,
                 "satisfaction": run.satisfaction,
+                "bound": bound,
             }
         )
         times.append({"method": method, "seconds": run.seconds})

@@ -7,7 +7,12 @@ from dataclasses import dataclass
 from typing import Any
 
 from skyhaul_opt.configuration.model import Configuration
-from skyhaul_opt.errors import InfeasibleInstanceError, NoSolutionError, SkyhaulError
+from skyhaul_opt.errors import (
+    InfeasibleInstanceError,
+    NoSolutionError,
+    SkyhaulError,
+    TargetNotMetError,
+)
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.solve import solve
 
@@ -35,12 +40,19 @@ def run_method(
     """Solve with ``method`` through :func:`skyhaul_opt.solve.solve` (solver, then verifier).
 
     The verifier's figures are what is recorded: relays, ``lambda`` and the traffic
-    satisfaction (net max-min fair throughput over net demand). A method that finds nothing
-    the verifier accepts is recorded with its status and no figures.
+    satisfaction (net max-min fair throughput over net demand). A method that reaches a lower
+    ``lambda`` than the target is recorded as ``"target not met"`` with the figures of its
+    best verified configuration; one that finds nothing the verifier accepts is recorded with
+    its status and no figures.
     """
     begin = time.perf_counter()
+    status = "ok"
     try:
         solution, report = solve(instance, method, target, options)
+    except TargetNotMetError as error:
+        if error.solution is None:  # its best configuration was rejected
+            return MethodRun(method, "no solution", time.perf_counter() - begin)
+        solution, report, status = error.solution, error.report, "target not met"
     except SkyhaulError as error:
         if isinstance(error, InfeasibleInstanceError):
             status = "infeasible"  # proved before any solver ran
@@ -51,7 +63,7 @@ def run_method(
         return MethodRun(method, status, time.perf_counter() - begin)
     return MethodRun(
         method,
-        "ok",
+        status,
         time.perf_counter() - begin,
         solution.configuration,
         solution.configuration.relay_count,

@@ -13,7 +13,7 @@ from skyhaul_opt.cli.method_options import (
     method_options,
 )
 from skyhaul_opt.configuration.files import write_solution
-from skyhaul_opt.errors import SkyhaulError
+from skyhaul_opt.errors import SkyhaulError, TargetNotMetError
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.methods import DEFAULT_METHOD, METHODS
 from skyhaul_opt.safe_output import STDOUT, check_output_target
@@ -137,14 +137,27 @@ def run(args: argparse.Namespace) -> int:
     instance = read_instance(args.instance)
     target = 1.0 if args.target_lambda is None else args.target_lambda
     options = method_options(args, lambda: _auto_seeds(instance, target, args))
-    solution, report = solve(
-        instance, args.method, target_lambda=args.target_lambda, options=options
-    )
+    try:
+        solution, report = solve(
+            instance, args.method, target_lambda=args.target_lambda, options=options
+        )
+    except TargetNotMetError as error:
+        # the best verified configuration is written and summarized; the exit says the
+        # target was not met (3), with the best lambda and the bound in the message
+        if error.solution is None:
+            raise
+        _deliver(instance, error.solution, error.report, args)
+        raise
+    _deliver(instance, solution, report, args)
+    return 0
+
+
+def _deliver(instance, solution, report, args: argparse.Namespace) -> None:
+    """Write the solution file (when asked) and print the summary (unless quiet)."""
     if args.output is not None:
         write_solution(solution, args.output, option="--output", allow_stdout=True)
     if not args.quiet:
         _print_summary(instance, solution, report, args.output)
-    return 0
 
 
 def _print_summary(instance, solution, report, output: str | None) -> None:

@@ -107,6 +107,7 @@ def cached_search(
     target: float,
     evaluate: Callable[[float, int | None], YawOutcome | None],
     clock: RunClock,
+    first: bool = False,
 ) -> tuple[YawOutcome | None, SearchStats]:
     """The yaw of smallest ``(relays, -lambda, yaw)``, pruned by the partition bounds.
 
@@ -123,6 +124,8 @@ def cached_search(
         plan needs more may be given up); ``None`` when it yields no configuration.
     clock
         Time limit and progress: at the limit the best outcome so far is kept.
+    first
+        Stop at the first outcome (the one of smallest bound), not the best.
 
     Returns
     -------
@@ -153,5 +156,7 @@ def cached_search(
         stats.planned += 1
         if outcome is not None and (best is None or outcome.key < best.key):
             best = outcome
+            if first:
+                break
     stats.bounded = stats.yaws - sum(1 for item in queue if not item[3])
     return best, stats

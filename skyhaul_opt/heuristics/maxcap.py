@@ -27,8 +27,10 @@ from collections.abc import Callable
 
 import numpy as np
 
-from skyhaul_opt.configuration.model import SolverOutput
-from skyhaul_opt.errors import NoSolutionError
+from skyhaul_opt.bounds import gs_capacity_bound
+from skyhaul_opt.configuration.model import Configuration, SolverOutput
+from skyhaul_opt.errors import NoSolutionError, TargetNotMetError
+from skyhaul_opt.heuristics.best_lambda import highest_reachable
 from skyhaul_opt.heuristics.clock import STOPPED, RunClock
 from skyhaul_opt.heuristics.radial import realize, sectors_at, yaw_candidates
 from skyhaul_opt.heuristics.sector_planner import ChainPlan, SectorPlanner
@@ -132,6 +134,9 @@ def solve_maxcap(
 
     Raises
     ------
+    TargetNotMetError
+        When no GS yaw gives chains that reach the target: it carries MaxCap's configuration
+        at the highest target reached (:mod:`.best_lambda`).
     NoSolutionError
         When no GS yaw gives a verified configuration (in the time allowed).
     WorkLimitError
@@ -141,32 +146,53 @@ def solve_maxcap(
     check_chain_method(instance, "maxcap", target_lambda, yaw_step_deg, turn, limits)
     clock = RunClock(time_limit, progress)
     parameters = {"yaw_step_deg": yaw_step_deg, "time_limit": time_limit}
-    first = capacity_yaw(instance)
-    plans = maxcap_plans(instance, first, target_lambda)
-    realized = None if plans is None else realize(instance, first, plans, target_lambda)
+    found = _maxcap_at(instance, target_lambda, yaw_step_deg, clock)
+    if found is not None:
+        return SolverOutput(found[0], parameters, found[1])
+    within = f" within the time limit of {time_limit:g} s" if clock.stopped else ""
+    message = (
+        f"{instance.source}: maxcap: no GS yaw gives chains that reach lambda"
+        f" {target_lambda:g}{within}"
+    )
+
+    def reachable(level: float):
+        return _maxcap_at(instance, level, yaw_step_deg, clock, first=True)
+
+    high = min(target_lambda, gs_capacity_bound(instance).lam)
+    below = highest_reachable(reachable, high, clock)
+    found = None if below is None else _maxcap_at(instance, below[0], yaw_step_deg, clock)
+    if found is None:
+        raise NoSolutionError(message)
+    configuration, statistics = found
+    statistics.update(target_met=False, reached_target=below[0])
+    raise TargetNotMetError(message, SolverOutput(configuration, parameters, statistics))
+
+
+def _maxcap_at(
+    instance: Instance, target: float, yaw_step_deg: float, clock: RunClock, first: bool = False
+) -> tuple[Configuration, dict] | None:
+    """MaxCap's configuration at one target: the capacity yaw, else the best yaw searched."""
+    yaw = capacity_yaw(instance)
+    plans = maxcap_plans(instance, yaw, target)
+    realized = None if plans is None else realize(instance, yaw, plans, target)
     if realized is not None:
-        statistics = {"gs_yaw_deg": math.degrees(first), "gs_yaw_searched": False}
-        return SolverOutput(realized[0], parameters, statistics)
+        return realized[0], {"gs_yaw_deg": math.degrees(yaw), "gs_yaw_searched": False}
     # the capacity-oriented yaw cannot serve every sector: take the best yaw of the search
     best = None
     yaws = [float(y) for y in yaw_candidates(instance, yaw_step_deg)]
     for k, yaw in enumerate(yaws):
-        if best is not None and clock.expired():
+        if best is not None and (first or clock.expired()):
             break
         if clock.due():
             found = "none yet" if best is None else f"{best[0].relay_count} relays"
             clock.report(f"maxcap: GS yaw {k}/{len(yaws)}, best {found}")
-        plans = maxcap_plans(instance, yaw, target_lambda)
-        realized = None if plans is None else realize(instance, yaw, plans, target_lambda)
+        plans = maxcap_plans(instance, yaw, target)
+        realized = None if plans is None else realize(instance, yaw, plans, target)
         if realized is not None and (best is None or realized[0].relay_count < best[0].relay_count):
             best = (realized[0], yaw)
-    if best is not None:
-        statistics = {"gs_yaw_deg": math.degrees(best[1]), "gs_yaw_searched": True}
-        if clock.stopped:
-            statistics["stopped"] = STOPPED
-        return SolverOutput(best[0], parameters, statistics)
-    within = f" within the time limit of {time_limit:g} s" if clock.stopped else ""
-    raise NoSolutionError(
-        f"{instance.source}: maxcap: no GS yaw gives chains that reach lambda"
-        f" {target_lambda:g}{within}"
-    )
+    if best is None:
+        return None
+    statistics = {"gs_yaw_deg": math.degrees(best[1]), "gs_yaw_searched": True}
+    if clock.stopped:
+        statistics["stopped"] = STOPPED
+    return best[0], statistics

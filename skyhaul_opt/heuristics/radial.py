@@ -20,6 +20,7 @@ R. K. Sheshadri et al., "SkyHaul", section "SkyHaul Design", radial optimization
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,6 +29,12 @@ from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
 from skyhaul_opt.geometry import TWO_PI, sector_boundaries, serving_radio
 from skyhaul_opt.heuristics.clock import STOPPED, RunClock
 from skyhaul_opt.heuristics.gs_yaw_search import YawOutcome, cached_search
+from skyhaul_opt.heuristics.sector_balance import (
+    PEAK_SKIP,
+    chain_options,
+    peak_estimate,
+    plans_from,
+)
 from skyhaul_opt.heuristics.sector_planner import ChainPlan, SectorPlanner
 from skyhaul_opt.heuristics.spacing import make_room
 from skyhaul_opt.heuristics.zigzag import (
@@ -54,6 +61,7 @@ class RadialResult:
     lam: float
     candidates: int
     stopped: str | None = None
+    balanced: bool = False  # found only with sessions balanced across GS sectors
 
     @property
     def relays(self) -> int:
@@ -269,15 +277,20 @@ def realize(instance: Instance, yaw: float, plans: dict[str, ChainPlan], target:
 
 
 def evaluate_yaw(
-    instance: Instance, yaw: float, target: float, best_count: int | None, memo: bool = True
+    instance: Instance,
+    yaw: float,
+    target: float,
+    best_count: int | None,
+    planner: Callable[[Instance, float, float], tuple[dict, dict] | None] = plan_at,
 ) -> YawOutcome | None:
     """Plan, realize and verify one GS yaw; ``None`` when it yields no configuration.
 
     A plan that needs more relays than ``best_count`` is given up before it is realized (the
-    repairs only add relays). ``memo=False`` plans without the planner's share memo, as the
-    search did before it (kept for the side-by-side benchmark).
+    repairs only add relays). ``planner`` gives the chain plans and the radio of each
+    application at a yaw: :func:`plan_at` (the default), or the balanced plans of
+    :func:`~skyhaul_opt.heuristics.sector_balance.balanced_plan_at`.
     """
-    planned = plan_at(instance, yaw, target, memo)
+    planned = planner(instance, yaw, target)
     if planned is None:
         return None
     plans, sector = planned
@@ -319,12 +332,56 @@ def exhaustive_search(
             found = "none yet" if best is None else f"{best.key[0]} relays"
             clock.report(f"radial: GS yaw {evaluated}/{len(order)} planned, best {found}")
         outcome = evaluate_yaw(
-            instance, yaw, target, None if best is None else best.key[0], memo=False
+            instance, yaw, target, None if best is None else best.key[0], _plan_unmemoized
         )
         evaluated += 1
         if outcome is not None and (best is None or outcome.key < best.key):
             best = outcome
     return best, evaluated
+
+
+def _plan_unmemoized(instance: Instance, yaw: float, target: float):
+    # the planner as it was before the share memo: the benchmark's reference
+    return plan_at(instance, yaw, target, memo=False)
+
+
+def balanced_search(
+    instance: Instance, yaws: list[float], target: float, clock: RunClock, first: bool = False
+) -> YawOutcome | None:
+    """Yaws with balanced plans (:mod:`.sector_balance`): when no yaw works without.
+
+    No sector bound holds once sessions move between sectors: yaws are taken in the order of
+    their estimated peak radio load, those beyond :data:`~.sector_balance.PEAK_SKIP` are
+    skipped, and every other one is planned (until the first verified one, with ``first``).
+    """
+    radios = len(instance.ground_station.offsets_array)
+    ranked = []
+    for yaw in yaws:
+        options = chain_options(instance, yaw, target)
+        if options is None:
+            return None  # a session without a safe range: no yaw changes that
+        peak = peak_estimate(options, radios)
+        if peak <= PEAK_SKIP:
+            ranked.append((peak, yaw, options))
+    ranked.sort(key=lambda item: item[:2])
+    best: YawOutcome | None = None
+    for k, (_, yaw, options) in enumerate(ranked):
+        if best is not None and clock.expired():
+            break
+        if clock.due():
+            found = "none yet" if best is None else f"{best.key[0]} relays"
+            clock.report(f"radial: balanced GS yaw {k}/{len(ranked)}, best {found}")
+        count = None if best is None else best.key[0]
+
+        def balanced(instance: Instance, yaw: float, target: float, options=options):
+            return plans_from(instance, options)
+
+        outcome = evaluate_yaw(instance, yaw, target, count, balanced)
+        if outcome is not None and (best is None or outcome.key < best.key):
+            best = outcome
+            if first:
+                break
+    return best
 
 
 SEARCHES = ("cached", "exhaustive")
@@ -336,6 +393,8 @@ def radial_step(
     yaw_step_deg: float = 1.0,
     clock: RunClock | None = None,
     search: str = "cached",
+    balance: bool = True,
+    first: bool = False,
 ):
     """Run the radial step.
 
@@ -353,6 +412,12 @@ def radial_step(
     search
         ``"cached"`` (:mod:`.gs_yaw_search`, the default) or ``"exhaustive"`` (every yaw, the
         search before the cache); both return the same configuration.
+    balance
+        When no yaw serves every sector, search again with sessions balanced across the GS
+        sectors (:mod:`.sector_balance`); ``balanced`` is then set on the result.
+    first
+        Stop at the first verified configuration (whether the target is reachable at all,
+        as the search for the highest reachable ``lambda`` asks), not the fewest relays.
 
     Returns
     -------
@@ -370,10 +435,17 @@ def radial_step(
         def evaluate(yaw: float, best_count: int | None) -> YawOutcome | None:
             return evaluate_yaw(instance, yaw, target, best_count)
 
-        best, stats = cached_search(instance, yaws, target, evaluate, clock)
+        best, stats = cached_search(instance, yaws, target, evaluate, clock, first)
         evaluated = stats.planned
+    balanced = False
+    if best is None and balance and not instance.ground_station.unlimited:
+        best = balanced_search(instance, yaws, target, clock, first)
+        evaluated += len(yaws)
+        balanced = best is not None
     if best is None:
         return None
     configuration, plans, sector, lam = best.value
     stopped = STOPPED if clock.stopped else None
-    return RadialResult(configuration, best.key[2], plans, sector, lam, evaluated, stopped)
+    return RadialResult(
+        configuration, best.key[2], plans, sector, lam, evaluated, stopped, balanced
+    )

@@ -23,8 +23,10 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 
+from skyhaul_opt.bounds import gs_capacity_bound
 from skyhaul_opt.configuration.model import Configuration, SolverOutput
-from skyhaul_opt.errors import NoSolutionError
+from skyhaul_opt.errors import NoSolutionError, TargetNotMetError
+from skyhaul_opt.heuristics.best_lambda import highest_reachable
 from skyhaul_opt.heuristics.clock import STOPPED, RunClock
 from skyhaul_opt.heuristics.contraction import angular_step
 from skyhaul_opt.heuristics.radial import radial_step
@@ -44,17 +46,19 @@ def _two_step(
     refine: bool,
     enough: int | None = None,
     clock: RunClock | None = None,
+    yaw_search: str = "cached",
 ) -> tuple[Configuration, dict] | None:
     """Radial then (unless it already uses at most ``enough`` relays) angular."""
     clock = clock or RunClock()
     begin = time.perf_counter()
-    radial = radial_step(instance, target, yaw_step_deg, clock)
+    radial = radial_step(instance, target, yaw_step_deg, clock, search=yaw_search)
     if radial is None:
         return None
     statistics = {
         "radial_relays": radial.relays,
         "radial_seconds": time.perf_counter() - begin,
         "gs_yaw_candidates": radial.candidates,
+        "balanced_sectors": radial.balanced,
     }
     if radial.stopped:
         statistics["stopped"] = radial.stopped
@@ -118,6 +122,7 @@ def solve_two_step(
     time_limit: float | None = None,
     progress: Callable[[str], None] | None = None,
     limits: WorkLimits = DEFAULT_LIMITS,
+    yaw_search: str = "cached",
 ) -> SolverOutput:
     """Run SkyHaul's two-step heuristic (or, with ``contract=False``, Air-Part).
 
@@ -142,6 +147,9 @@ def solve_two_step(
         Called with a short line every few seconds on long runs (``None``: silent).
     limits
         Work limits checked before any work.
+    yaw_search
+        ``"cached"`` or ``"exhaustive"`` (:func:`~skyhaul_opt.heuristics.radial.radial_step`;
+        the same configuration, the second kept for the benchmark).
 
     Returns
     -------
@@ -150,6 +158,9 @@ def solve_two_step(
 
     Raises
     ------
+    TargetNotMetError
+        When no GS yaw gives chains that reach the target: it carries the fewest-relay
+        configuration at the highest target reached (:mod:`.best_lambda`).
     NoSolutionError
         When no GS yaw gives a configuration that the verifier accepts (in the time allowed).
     WorkLimitError
@@ -171,17 +182,32 @@ def solve_two_step(
 
     def run(target: float):
         # with a budget, a radial configuration that already fits needs no contraction
-        return _two_step(instance, target, yaw_step_deg, contract, refine, budget, clock)
+        return _two_step(
+            instance, target, yaw_step_deg, contract, refine, budget, clock, yaw_search
+        )
 
     if budget is not None:
         configuration, statistics = _with_budget(instance, budget, run, clock)
         return SolverOutput(configuration, parameters, statistics)
     found = run(target_lambda)
+    if found is not None:
+        configuration, statistics = found
+        return SolverOutput(configuration, parameters, statistics)
+    within = f" within the time limit of {time_limit:g} s" if clock.stopped else ""
+    message = (
+        f"{instance.source}: {name}: no GS yaw gives chains that reach lambda"
+        f" {target_lambda:g}{within}"
+    )
+
+    def reachable(level: float):
+        return radial_step(instance, level, yaw_step_deg, clock, search=yaw_search, first=True)
+
+    # no configuration exceeds the GS capacity bound: the bisection need not look above it
+    high = min(target_lambda, gs_capacity_bound(instance).lam)
+    below = highest_reachable(reachable, high, clock)
+    found = None if below is None else run(below[0])
     if found is None:
-        within = f" within the time limit of {time_limit:g} s" if clock.stopped else ""
-        raise NoSolutionError(
-            f"{instance.source}: {name}: no GS yaw gives chains that reach lambda"
-            f" {target_lambda:g}{within}"
-        )
+        raise NoSolutionError(message)
     configuration, statistics = found
-    return SolverOutput(configuration, parameters, statistics)
+    statistics.update(target_met=False, reached_target=below[0])
+    raise TargetNotMetError(message, SolverOutput(configuration, parameters, statistics))

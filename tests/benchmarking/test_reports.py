@@ -223,6 +223,7 @@ def sim_rows() -> list[dict[str, str]]:
                     "relays": count,
                     "lambda": satisfaction if count is not None else None,
                     "satisfaction": satisfaction if count is not None else None,
+                    "bound": "inf",
                 }
             )
     return [{k: text(v) for k, v in row.items()} for row in rows]
