@@ -41,7 +41,10 @@ def _verified_best(
     unreachable" from "not found". A configuration the verifier rejects is no result.
     """
     output = error.output
-    report = verify(instance, output.configuration, target=0.0)
+    # the file records the level the configuration was built for, so that it verifies as
+    # written; the requested target stays in its statistics
+    reached = float(output.statistics.get("reached_target", 0.0))
+    report = verify(instance, output.configuration, target=reached)
     if not report.feasible:
         reasons = "; ".join(report.reasons)
         return NoSolutionError(f"{error}; its best configuration is rejected: {reasons}")
@@ -52,12 +55,13 @@ def _verified_best(
         **output.statistics,
         "gs_capacity_bound": bound.lam,
         "gs_capacity_limit": bound.limit,
+        "requested_target_lambda": target,
     }
     solution = Solution(
         instance=instance.name,
         configuration=output.configuration,
         method=method,
-        target_lambda=target,
+        target_lambda=reached,
         parameters=json_safe(output.parameters),
         metrics=json_safe(report.metrics()),
         statistics=json_safe(statistics),

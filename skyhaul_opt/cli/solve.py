@@ -172,7 +172,12 @@ def _print_summary(instance, solution, report, output: str | None) -> None:
     if "status" in solution.statistics:
         lines += _milp_lines(solution.statistics)
     lines.append(f"relays    {report.relay_count}")
-    lines.append(f"lambda    {report.lam:.4f} (target {solution.target_lambda:g})")
+    requested = solution.statistics.get("requested_target_lambda")
+    if solution.statistics.get("target_met") is False and requested is not None:
+        target = f"target {requested:g} not met; built for {solution.target_lambda:.4g}"
+    else:
+        target = f"target {solution.target_lambda:g}"
+    lines.append(f"lambda    {report.lam:.4f} ({target})")
     if report.traffic_satisfaction is not None:
         lines.append(f"traffic   {report.traffic_satisfaction:.1%} of demand (max-min fair)")
     lines.append(f"time      {solution.statistics['solve_seconds']:.3f} s")

@@ -39,8 +39,8 @@ def test_an_unreachable_target_writes_the_best_solution_and_exits_3(tmp_path, ca
     """Exit 3 with one line naming the best lambda and the bound; OUT is a verified solution.
 
     The summary of the best configuration goes to stdout; the file records the method, the
-    unmet target and the lambda reached, and ``skyhaul verify`` accepts it at its own lambda
-    (``--target-lambda``; at the file's own target of 1 it would not be met).
+    level the configuration was built for as its target (the requested 1 in its statistics),
+    and ``skyhaul verify`` accepts it as written and at its own lambda.
     """
     out = tmp_path / "best.json"
     result = in_process(capsys, "solve", UNREACHABLE, "--method", "air-part", "-o", out)
@@ -58,18 +58,22 @@ def test_an_unreachable_target_writes_the_best_solution_and_exits_3(tmp_path, ca
     assert f"best verified: lambda {lam:.4f} with {document['metrics']['relays']} relays" in message
     assert f"lambda <= {bound.lam:.4g}" in message and "not proven unreachable" in message
 
-    assert solution.method == "air-part" and solution.target_lambda == 1.0
+    assert solution.method == "air-part"
     assert solution.instance == "paradise-enough-z02-t08-a05"
     assert solution.configuration.relay_count == document["metrics"]["relays"]
     statistics = document["statistics"]
     assert statistics["target_met"] is False and statistics["reached_target"] <= lam + 1e-6
+    assert solution.target_lambda == statistics["reached_target"]
+    assert statistics["requested_target_lambda"] == 1.0
     assert statistics["gs_capacity_bound"] == pytest.approx(bound.lam)
-    assert f"lambda    {lam:.4f} (target 1)" in result.stdout
+    built = f"{solution.target_lambda:.4g}"
+    assert f"lambda    {lam:.4f} (target 1 not met; built for {built})" in result.stdout
     assert f"solution written to {out}" in result.stdout
 
-    verified = in_process(capsys, "verify", UNREACHABLE, out, "--target-lambda", repr(lam))
-    assert verified.returncode == 0, verified.stdout + verified.stderr
-    assert "FEASIBLE" in verified.stdout and "INFEASIBLE" not in verified.stdout
+    for options in ([], ["--target-lambda", repr(lam)]):
+        verified = in_process(capsys, "verify", UNREACHABLE, out, *options)
+        assert verified.returncode == 0, verified.stdout + verified.stderr
+        assert "FEASIBLE" in verified.stdout and "INFEASIBLE" not in verified.stdout
 
 
 def test_nothing_found_at_any_lambda_exits_3_and_writes_nothing(tmp_path, capsys):

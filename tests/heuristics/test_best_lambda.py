@@ -114,7 +114,9 @@ def test_two_step_raises_its_verified_best_below_an_unreachable_target(two_step_
     assert statistics["target_met"] is False
     assert report.lam >= statistics["reached_target"] - 1e-6
     assert statistics["gs_capacity_bound"] == pytest.approx(bound.lam)
-    assert solution.method == "two-step" and solution.target_lambda == 1.0
+    assert solution.method == "two-step"
+    assert solution.target_lambda == statistics["reached_target"]
+    assert statistics["requested_target_lambda"] == 1.0
     assert solution.configuration.relay_count == report.relay_count
     message = str(error)
     assert f"best verified: lambda {report.lam:.4f} with {report.relay_count} relays" in message
