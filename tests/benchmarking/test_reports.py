@@ -1,4 +1,8 @@
-"""The gap and sim reports on hand-written CSV rows, their output files, and the plots."""
+"""The gap and sim reports on hand-written CSV rows, their output files, and the plots.
+
+The sim rows cover every status (ok, target not met, no solution, error) and GS capacity
+bounds below 1, above 1, unknown and absent (results made before the bound column).
+"""
 
 from __future__ import annotations
 
@@ -241,42 +245,76 @@ def test_sim_rows_have_the_sim_fields():
     assert set(sim_rows()[0]) == {"task", "task_rows", *sim.FIELDS}
 
 
-def test_sim_report_per_method_table():
-    """Found counts, mean/median relays, median and 10th percentile satisfaction, median s."""
+def section(markdown: str, heading: str) -> list[str]:
+    """The lines of the section ``## heading`` (up to the next heading)."""
+    lines = markdown.splitlines()
+    begin = lines.index(f"## {heading}") + 1
+    rest = lines[begin:]
+    return rest[: next((k for k, line in enumerate(rest) if line.startswith("## ")), len(rest))]
+
+
+def section_line(markdown: str, heading: str, prefix: str) -> str:
+    """The one line of section ``heading`` that starts with ``prefix``."""
+    return line_starting("\n".join(section(markdown, heading)), prefix)
+
+
+OUTCOMES = "Outcomes per method and size"
+RELAYS = "Relays and satisfaction per method and size"
+REACH = "Is lambda = 1 reachable?"
+PAPER = "Side by side with the paper"
+
+
+def test_sim_report_per_method_tables():
+    """Outcome counts; mean/median relays at lambda 1, median verified relays, satisfaction, s."""
     markdown = sim_markdown(sim_rows(), SIM_TIMES, {**CONTEXT, "expected": 6})
     assert "- suite: 4 instances (6 in the suite)" in markdown
-    assert line_starting(markdown, "| steiner-mst | 5 |") == (
-        "| steiner-mst | 5 | 3/3 | 5 | 5 | 75 % | 50 % | 0.200 |"
+    assert section_line(markdown, OUTCOMES, "| steiner-mst | 5 |") == (
+        "| steiner-mst | 5 | 3 | 3 | 0 | - | 0 |"
     )
-    assert line_starting(markdown, "| maxcap | 5 |") == (
-        "| maxcap | 5 | 3/3 | 12 | 12 | 100 % | 100 % | 0.200 |"
+    assert section_line(markdown, OUTCOMES, "| two-step | 10 |") == (
+        "| two-step | 10 | 1 | 0 | 0 | - | 1 (infeasible 1) |"
     )
-    assert line_starting(markdown, "| two-step | 5 |") == (
-        "| two-step | 5 | 3/3 | 4.3 | 3 | 100 % | 100 % | 0.200 |"
+    assert section_line(markdown, RELAYS, "| steiner-mst | 5 |") == (
+        "| steiner-mst | 5 | 5 | 5 | 5 | 75 % | 50 % | 0.200 |"
     )
-    assert line_starting(markdown, "| two-step | 10 |") == (
-        "| two-step | 10 | 0/1 | - | - | - % | - % | 0.400 |"
+    assert section_line(markdown, RELAYS, "| maxcap | 5 |") == (
+        "| maxcap | 5 | 12 | 12 | 12 | 100 % | 100 % | 0.200 |"
     )
+    assert section_line(markdown, RELAYS, "| two-step | 5 |") == (
+        "| two-step | 5 | 4.3 | 3 | 3 | 100 % | 100 % | 0.200 |"
+    )
+    assert section_line(markdown, RELAYS, "| two-step | 10 |") == (
+        "| two-step | 10 | - | - | - | - | - | 0.400 |"
+    )
+    for heading in (OUTCOMES, RELAYS, REACH, PAPER):
+        head = next(line for line in section(markdown, heading) if line.startswith("| "))
+        rule = section(markdown, heading)[section(markdown, heading).index(head) + 1]
+        assert rule.count("---") == head.count("|") - 1, heading
 
 
 def test_sim_report_side_by_side_with_the_paper():
-    """Steiner-MST median satisfaction in %, the MaxCap ratio and the paired reductions."""
+    """Steiner-MST median satisfaction, the MaxCap ratio, the paired reductions, each with n."""
     markdown = sim_markdown(sim_rows(), SIM_TIMES, CONTEXT)
     steiner = "| Steiner-MST median traffic satisfaction |"
-    assert line_starting(markdown, f"{steiner} 5 |") == f"{steiner} 5 | 75 % | 75 % |"
-    assert line_starting(markdown, f"{steiner} 10 |") == f"{steiner} 10 | 45 % | 45 % |"
-    ratio = "| MaxCap relays / Steiner-MST relays (means) |"
-    assert line_starting(markdown, f"{ratio} 5 |") == f"{ratio} 5 | - | 2.40x |"
-    assert line_starting(markdown, f"{ratio} 10 |") == f"{ratio} 10 | - | 2.50x |"
-    air = "| Air-Part: fewer relays than MaxCap (of means; median per instance) |"
+    assert section_line(markdown, PAPER, f"{steiner} 5 |") == f"{steiner} 5 | 75 % | 75 % | 3 |"
+    assert section_line(markdown, PAPER, f"{steiner} 10 |") == f"{steiner} 10 | 45 % | 45 % | 1 |"
+    ratio = "| MaxCap relays / Steiner-MST relays (ratio of means) |"
+    assert section_line(markdown, PAPER, f"{ratio} 5 |") == f"{ratio} 5 | - | 2.40x | 3 |"
+    assert section_line(markdown, PAPER, f"{ratio} 10 |") == f"{ratio} 10 | - | 2.50x | 1 |"
+    air = (
+        "| Air-Part: fewer relays than MaxCap (of means; median per instance), both at lambda = 1 |"
+    )
     # 1 - (19/3)/12 = 47.2 %; per instance 40, 50, 50 %
-    assert line_starting(markdown, f"{air} 5 |") == f"{air} 5 | 30-50 % | 47.2 %; 50 % |"
-    skyhaul = "| SkyHaul: fewer relays than Air-Part (of means; median per instance) |"
+    assert section_line(markdown, PAPER, f"{air} 5 |") == f"{air} 5 | 30-50 % | 47.2 %; 50 % | 3 |"
+    sky = (
+        "| SkyHaul: fewer relays than Air-Part (of means; median per instance), both at"
+        " lambda = 1 |"
+    )
     # 1 - (13/3)/(19/3) = 31.6 %; per instance 50, 50, 0 %
-    assert line_starting(markdown, f"{skyhaul} 5 |") == f"{skyhaul} 5 | 15-40 % | 31.6 %; 50 % |"
-    assert line_starting(markdown, f"{skyhaul} 10 |") == f"{skyhaul} 10 | 15-40 % | - %; - % |"
+    assert section_line(markdown, PAPER, f"{sky} 5 |") == f"{sky} 5 | 15-40 % | 31.6 %; 50 % | 3 |"
+    assert section_line(markdown, PAPER, f"{sky} 10 |") == f"{sky} 10 | 15-40 % | -; - | 0 |"
     full = "| SkyHaul at 100 % satisfaction |"
-    assert line_starting(markdown, f"{full} 5 |") == f"{full} 5 | all | 3/3 instances |"
+    assert section_line(markdown, PAPER, f"{full} 5 |") == f"{full} 5 | all | 3/3 instances | 3 |"
     assert markdown.endswith("![CDFs](sim.png)\n")
 
 
@@ -284,7 +322,188 @@ def test_sim_report_counts_failed_two_step_runs_against_full_satisfaction():
     """An instance where two-step found nothing counts as not at 100 % (0/1, not 0/0)."""
     markdown = sim_markdown(sim_rows(), SIM_TIMES, CONTEXT)
     full = "| SkyHaul at 100 % satisfaction |"
-    assert line_starting(markdown, f"{full} 10 |") == f"{full} 10 | all | 0/1 instances |"
+    assert section_line(markdown, PAPER, f"{full} 10 |") == f"{full} 10 | all | 0/1 instances | 1 |"
+
+
+# finite GS: per instance the GS capacity bound ("" = unknown), then per chain method
+# (status, relays, lambda); satisfaction is lambda + 0.05 (at most 1), Steiner-MST ok everywhere
+NOT_MET = "target not met"
+FINITE = {
+    # every chain method reaches lambda 1
+    "f1": ("1.5", {"maxcap": ("ok", 10, 1.0), "air-part": ("ok", 8, 1.0),
+                   "two-step": ("ok", 6, 1.0)}),
+    # bound < 1: proven unreachable
+    "f2": ("0.8", {"maxcap": (NOT_MET, 12, 0.6), "air-part": (NOT_MET, 9, 0.7),
+                   "two-step": (NOT_MET, 7, 0.7)}),
+    # Air-Part reaches 1, the others do not: reached
+    "f3": ("1.2", {"maxcap": (NOT_MET, 14, 0.9), "air-part": ("ok", 10, 1.0),
+                   "two-step": (NOT_MET, 8, 0.95)}),
+    # bound unknown, none reaches 1: not found
+    "f4": ("", {"maxcap": ("no solution", None, None), "air-part": (NOT_MET, 11, 0.5),
+                "two-step": (NOT_MET, 9, 0.5)}),
+    # bound >= 1, none reaches 1: not found
+    "f5": ("1.1", {"maxcap": ("error (ValueError)", None, None), "air-part": (NOT_MET, 8, 0.8),
+                   "two-step": (NOT_MET, 6, 0.85)}),
+}  # fmt: skip
+
+
+def finite_rows(bound_column: bool = True) -> list[dict[str, str]]:
+    """Rows of the FINITE instances (5 applications), as the CSV holds them."""
+    rows = []
+    for instance, (bound, chain) in FINITE.items():
+        runs = {"steiner-mst": ("ok", 4, 0.3), **chain}
+        for method in sim.METHODS:
+            status, relays, lam = runs[method]
+            row = {
+                "task": f"{instance}.json",
+                "task_rows": 4,
+                "instance": instance,
+                "apps": 5,
+                "method": method,
+                "status": status,
+                "relays": relays,
+                "lambda": lam,
+                "satisfaction": None if lam is None else min(1.0, lam + 0.05),
+                "bound": bound,
+            }
+            if not bound_column:
+                del row["bound"]
+            rows.append({k: text(v) for k, v in row.items()})
+    return rows
+
+
+def test_outcomes_count_ok_target_not_met_with_their_lambdas_and_no_result():
+    """Per method: ok, target not met with the median and minimum best lambda, no result."""
+    from skyhaul_opt.benchmarking.sim_report import method_outcomes
+
+    maxcap = method_outcomes(finite_rows(), "maxcap", 5)
+    assert (maxcap.instances, maxcap.ok, maxcap.not_met, maxcap.no_results) == (5, 1, 2, 2)
+    assert maxcap.no_result == {"error (ValueError)": 1, "no solution": 1}
+    assert maxcap.median_not_met == pytest.approx(0.75) and maxcap.min_not_met == 0.6
+    two_step = method_outcomes(finite_rows(), "two-step", 5)
+    assert (two_step.ok, two_step.not_met, two_step.no_results) == (1, 4, 0)
+    assert two_step.median_not_met == pytest.approx(0.775) and two_step.min_not_met == 0.5
+    markdown = sim_markdown(finite_rows(), [], CONTEXT)
+    assert section_line(markdown, OUTCOMES, "| maxcap | 5 |") == (
+        "| maxcap | 5 | 5 | 1 | 2 | 0.750 / 0.600 | 2 (error (ValueError) 1, no solution 1) |"
+    )
+    assert section_line(markdown, OUTCOMES, "| air-part | 5 |") == (
+        "| air-part | 5 | 5 | 2 | 3 | 0.700 / 0.500 | 0 |"
+    )
+
+
+def test_relays_at_lambda_one_and_over_every_verified_row_are_told_apart():
+    """Relays at lambda 1 over the ok rows; median relays and satisfaction over all verified."""
+    markdown = sim_markdown(finite_rows(), [], CONTEXT)
+    # maxcap: ok f1 (10); verified f1, f2, f3 (10, 12, 14; satisfaction 100, 65, 95 %)
+    assert section_line(markdown, RELAYS, "| maxcap | 5 |") == (
+        "| maxcap | 5 | 10 | 10 | 12 | 95 % | 65 % | - |"
+    )
+    # air-part: ok f1, f3 (8, 10); verified 8, 9, 10, 11, 8 -> 9
+    assert section_line(markdown, RELAYS, "| air-part | 5 |").startswith(
+        "| air-part | 5 | 9 | 9 | 9 |"
+    )
+
+
+def test_reachability_counts_proven_unreachable_and_not_found():
+    """Bound < 1 is proven unreachable; no chain method at 1 otherwise (or unknown) not found."""
+    from skyhaul_opt.benchmarking.sim_report import reachability
+
+    r = reachability(finite_rows(), 5)
+    assert (r.instances, r.bound_known, r.proven_unreachable) == (5, 4, 1)
+    assert (r.reached, r.not_found, r.above_bound) == (2, 2, 0)
+    markdown = sim_markdown(finite_rows(), [], CONTEXT)
+    assert section_line(markdown, REACH, "| 5 |") == "| 5 | 5 | 4 | 1 | 2 | 2 | 0 |"
+    assert "recorded for 4 of 5 instances; below 1 it proves lambda = 1 unreachable" in markdown
+    full = "| SkyHaul at 100 % satisfaction |"
+    assert section_line(markdown, PAPER, f"{full} 5 |") == (
+        f"{full} 5 | all | 1/5 instances (lambda = 1 proven unreachable on 1) | 5 |"
+    )
+
+
+def test_a_verified_lambda_above_the_bound_is_flagged():
+    """A verified configuration above its instance's rigorous bound is counted (a bug sign)."""
+    from skyhaul_opt.benchmarking.sim_report import reachability
+
+    rows = finite_rows()
+    for r in rows:
+        if r["instance"] == "f2" and r["method"] == "two-step":
+            r["lambda"] = "0.9"  # bound 0.8
+    assert reachability(rows, 5).above_bound == 1
+
+
+def test_results_without_a_bound_column_have_unknown_bounds():
+    """Old CSVs have no bound: nothing is proven unreachable, and the report says so."""
+    from skyhaul_opt.benchmarking.sim_report import reachability
+
+    rows = finite_rows(bound_column=False)
+    r = reachability(rows, 5)
+    assert (r.bound_known, r.proven_unreachable, r.reached, r.not_found) == (0, 0, 2, 3)
+    markdown = sim_markdown(rows, [], CONTEXT)
+    assert "- GS capacity bound: not recorded in these results" in markdown
+
+
+def test_pairings_at_lambda_one_and_at_equal_lambda_state_their_n():
+    """Both at lambda 1; or both verified at equal lambdas (unequal ones counted, not compared)."""
+    from skyhaul_opt.benchmarking.sim_report import paired_relays
+
+    rows = finite_rows()
+    air = paired_relays(rows, "air-part", "maxcap", 5)
+    assert air.pairs == ((8.0, 10.0),) and air.median_reduction == pytest.approx(20.0)
+    equal = paired_relays(rows, "air-part", "maxcap", 5, at_one=False)
+    assert (equal.n, equal.unequal) == (1, 2)  # f2 and f3 at unequal lambdas
+    sky = paired_relays(rows, "two-step", "air-part", 5)
+    assert sky.n == 1 and sky.of_means == pytest.approx(25.0)
+    equal = paired_relays(rows, "two-step", "air-part", 5, at_one=False)
+    # f1 (6 vs 8), f2 (7 vs 9 at 0.7), f4 (9 vs 11 at 0.5); f3 and f5 unequal
+    assert (equal.n, equal.unequal) == (3, 2)
+    assert equal.median_reduction == pytest.approx(100 * (1 - 7 / 9))
+    markdown = sim_markdown(rows, [], CONTEXT)
+    sky_equal = (
+        "| SkyHaul: fewer relays than Air-Part (median per instance), both verified at equal"
+        " lambda |"
+    )
+    assert section_line(markdown, PAPER, f"{sky_equal} 5 |") == (
+        f"{sky_equal} 5 | 15-40 % | 22.2 %; 2 more at unequal lambdas | 3 |"
+    )
+    air_one = (
+        "| Air-Part: fewer relays than MaxCap (of means; median per instance), both at lambda = 1 |"
+    )
+    assert section_line(markdown, PAPER, f"{air_one} 5 |") == (
+        f"{air_one} 5 | 30-50 % | 20.0 %; 20.0 % | 1 |"  # 100 * (1 - 8 / 10) < 20
+    )
+    assert "- SkyHaul at 100 % satisfaction: every instance with a two-step row" in markdown
+
+
+def test_the_gs_reading_comes_from_the_context_else_from_the_suite_name():
+    """The context's GS reading is shown; without it the suite name's, or 'unknown'."""
+    given = sim_markdown(finite_rows(), [], {**CONTEXT, "ground_station": "enough: 3 radios"})
+    assert "- GS reading: enough: 3 radios" in given
+    named = sim_markdown(finite_rows(), [], {**CONTEXT, "suite": "paradise-enough1"})
+    assert "- GS reading: enough+1 (from the suite name): M + 1 evenly spaced GS radios" in named
+    unlimited = sim_markdown(finite_rows(), [], {**CONTEXT, "suite": "paradise"})
+    assert "- GS reading: unlimited (from the suite name)" in unlimited
+    assert "- GS reading: unknown (not recorded, and `tiny`" in sim_markdown([], [], CONTEXT)
+
+
+def test_a_re_rendered_report_says_so_under_the_original_provenance():
+    """context['rendered'] is its own line right after the run's provenance line."""
+    markdown = sim_markdown(finite_rows(), [], {**CONTEXT, "rendered": "report re-rendered X"})
+    lines = markdown.splitlines()
+    at = lines.index(f"- {CONTEXT['provenance']}; 2 job(s)")
+    assert lines[at + 1] == "- report re-rendered X"
+    assert "re-rendered" not in sim_markdown(finite_rows(), [], CONTEXT)
+
+
+def test_the_claims_name_the_instances_they_are_taken_over():
+    """paper_claims: every claim at every size, each with its n and what n counts."""
+    from skyhaul_opt.benchmarking.sim_report import paper_claims
+
+    figures = paper_claims(sim_rows())
+    assert len(figures) == 7 * 2  # 7 claims (2 pairings per reduction), 2 sizes
+    assert all(f.over for f in figures)
+    ratio = [f for f in figures if f.claim.startswith("MaxCap relays")]
+    assert [(f.size, f.ours, f.n) for f in ratio] == [(5, "2.40x", 3), (10, "2.50x", 1)]
 
 
 def test_write_gap_outputs_writes_the_report_and_the_plot(tmp_path):
