@@ -28,6 +28,7 @@ def run_tasks(
     times: ResultsFile,
     jobs: int = 1,
     progress: bool = True,
+    only: Callable[[Path], bool] | None = None,
 ) -> tuple[list[dict[str, str]], list[dict[str, str]]]:
     """Run ``work`` on every instance not already in ``results``; return both files' rows.
 
@@ -43,6 +44,9 @@ def run_tasks(
         Worker processes (1: run in this process).
     progress
         Show a progress bar with the ETA on stderr (never when every task is already done).
+    only
+        Run only the missing tasks it accepts (``skyhaul bench --only``); the others stay
+        missing, for a later run to add.
 
     Returns
     -------
@@ -54,9 +58,13 @@ def run_tasks(
     done = results.completed()
     timed = times.completed()
     todo = [p for p in paths if p.name not in done]
+    skipped = 0
+    if only is not None:
+        skipped = sum(1 for p in todo if not only(p))
+        todo = [p for p in todo if only(p)]
     bar = tqdm(
-        total=len(paths),
-        initial=len(paths) - len(todo),
+        total=len(paths) - skipped,
+        initial=len(paths) - skipped - len(todo),
         disable=not progress or not todo,  # no bar when there is nothing to run
         file=sys.stderr,
         unit="inst",

@@ -8,6 +8,7 @@ in the report that (and by which code) it was re-rendered.
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import hashlib
 import shlex
 import sys
@@ -77,6 +78,13 @@ def register(commands: argparse._SubParsersAction) -> None:
         help="run nothing: re-render the report and plots from the results in OUT (the CSVs"
         " are not changed; the report keeps the run's recorded command and provenance)",
     )
+    parser.add_argument(
+        "--only",
+        metavar="PATTERN",
+        help="run only the missing instances whose file name matches this shell pattern (e.g."
+        " '*-t01-*'); the report covers every finished instance and says how many of the suite"
+        " it has; a later run without --only adds the rest",
+    )
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
     parser.add_argument(
         "--quiet", action="store_true", help="no progress bar and no resume notice on stderr"
@@ -144,6 +152,8 @@ def _command(args: argparse.Namespace) -> str:
         words += ["--out", args.out]
     if args.fresh:
         words.append("--fresh")
+    if args.only:
+        words += ["--only", args.only]
     return shlex.join(words)
 
 
@@ -214,6 +224,12 @@ def run(args: argparse.Namespace) -> int:
     from skyhaul_opt.benchmarking.run_folder import open_run_folder
     from skyhaul_opt.benchmarking.runner import run_tasks
 
+    if args.only is not None and not args.only.strip():
+        raise InputError("<argument>", "--only", "an empty pattern matches no instance")
+    if args.only is not None and args.fresh:
+        raise InputError(
+            "<argument>", "--only", "not with --fresh (a fresh run replaces results only whole)"
+        )
     if args.report_only and args.fresh:
         raise InputError("<argument>", "--report-only", "runs nothing, so not with --fresh")
     suite_folder = _suite_folder(args.suite)
@@ -243,12 +259,14 @@ def run(args: argparse.Namespace) -> int:
         print(notice, file=sys.stderr)
     before = (_read(results.path), _read(times.path))
     progress = not (args.no_progress or args.quiet)
-    rows, timings = run_tasks(paths, work, results, times, args.jobs, progress)
+    only = None if args.only is None else (lambda p: fnmatch.fnmatchcase(p.name, args.only))
+    rows, timings = run_tasks(paths, work, results, times, args.jobs, progress, only)
     reports = [folder.work / f"{args.kind}_report.md", folder.work / f"{args.kind}.png"]
     unchanged = before == (_read(results.path), _read(times.path))
     if not folder.staged and unchanged and all(p.is_file() for p in reports):
+        finished = len(names & set(results.completed()))
         print(
-            f"nothing to compute: {len(paths)} of {len(paths)} tasks already in {results.path};"
+            f"nothing to compute: {finished} of {len(paths)} tasks already in {results.path};"
             " reports left unchanged; --fresh to re-run"
         )
         return 0
