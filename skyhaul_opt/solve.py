@@ -11,7 +11,7 @@ import time
 from typing import Any
 
 from skyhaul_opt.bounds import gs_capacity_bound
-from skyhaul_opt.configuration.model import Solution
+from skyhaul_opt.configuration.model import Solution, SolverOutput
 from skyhaul_opt.errors import InputError, NoSolutionError, TargetNotMetError
 from skyhaul_opt.instance.feasibility import check_sessions_feasible
 from skyhaul_opt.instance.model import Instance
@@ -57,15 +57,7 @@ def _verified_best(
         "gs_capacity_limit": bound.limit,
         "requested_target_lambda": target,
     }
-    solution = Solution(
-        instance=instance.name,
-        configuration=output.configuration,
-        method=method,
-        target_lambda=reached,
-        parameters=json_safe(output.parameters),
-        metrics=json_safe(report.metrics()),
-        statistics=json_safe(statistics),
-    )
+    solution = _solution(instance, method, reached, output, report, statistics)
     best = TargetNotMetError(
         f"{error}; best verified: lambda {report.lam:.4f} with"
         f" {output.configuration.relay_count} relays; {bound.describe()}: {verdict}",
@@ -153,7 +145,19 @@ def solve(
             f"{instance.source}: {method}: {note}the verifier rejects the configuration: {reasons}"
         )
     statistics = {"solve_seconds": elapsed, **output.statistics}
-    solution = Solution(
+    return _solution(instance, method, target, output, report, statistics), report
+
+
+def _solution(
+    instance: Instance,
+    method: str,
+    target: float,
+    output: SolverOutput,
+    report: VerificationReport,
+    statistics: dict[str, Any],
+) -> Solution:
+    """The solution record of a verified configuration."""
+    return Solution(
         instance=instance.name,
         configuration=output.configuration,
         method=method,
@@ -162,4 +166,3 @@ def solve(
         metrics=json_safe(report.metrics()),
         statistics=json_safe(statistics),
     )
-    return solution, report

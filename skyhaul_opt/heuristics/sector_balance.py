@@ -36,7 +36,7 @@ import numpy as np
 
 from skyhaul_opt.geometry import sector_boundaries, serving_radio, wrap_angle
 from skyhaul_opt.heuristics.sector_planner import ChainPlan
-from skyhaul_opt.heuristics.zigzag import half_turn
+from skyhaul_opt.heuristics.zigzag import first_hops, half_turn
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.margins import SECTOR_MARGIN_RAD, planned_capacity, safe_range
 
@@ -70,13 +70,9 @@ def chain_options(instance: Instance, yaw: float, target: float) -> ChainOptions
     sides = [1.0] if delta == 0 else [1.0, -1.0]
     hops = np.concatenate([counts for _ in sides])
     side = np.concatenate([np.full(len(counts), s) for s in sides])
-    n = hops.astype(float)[None, :]
-    odd = (hops % 2).astype(float)[None, :]
-    length = radius[:, None] / np.sqrt(n * n * math.cos(delta) ** 2 + odd * math.sin(delta) ** 2)
-    twist = np.where(odd > 0, np.arctan(math.tan(delta) / n), 0.0)
+    length, offset = first_hops(radius, hops, delta)
     single = hops[None, :] == 1
-    length = np.where(single, radius[:, None], length)
-    bearing = theta[:, None] + np.where(single, 0.0, side[None, :] * (delta - twist))
+    bearing = theta[:, None] + side[None, :] * offset
     layout = instance.ground_station
     radio, alpha = serving_radio(bearing, yaw, layout.offsets_array)
     raw = profile.raw(length, np.abs(alpha) * _DEG, 0.0)

@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from skyhaul_opt.heuristics.zigzag import half_turn
+from skyhaul_opt.heuristics.zigzag import first_hops, half_turn
 from skyhaul_opt.instance.model import Application, Instance
 from skyhaul_opt.margins import planned_capacity, safe_range
 
@@ -46,17 +46,6 @@ def _hop_counts(apps: list[Application], shortest: float, delta: float) -> np.nd
     longest = max(a.radius for a in apps)
     top = max(math.ceil(longest / shortest), math.ceil(longest / (math.cos(delta) * shortest)))
     return np.arange(1, min(top, 10**6) + 2)
-
-
-def _lengths_and_twists(radius: np.ndarray, hops: np.ndarray, delta: float):
-    """First-hop length and the bearing offset ``delta - twist`` of every (chain, hop count)."""
-    n = hops[None, :].astype(float)
-    odd = (hops % 2)[None, :].astype(float)
-    length = radius[:, None] / np.sqrt(n * n * math.cos(delta) ** 2 + odd * math.sin(delta) ** 2)
-    twist = np.where(odd > 0, np.arctan(math.tan(delta) / n), 0.0)
-    offset = np.broadcast_to(delta - twist, length.shape)
-    single = hops[None, :] == 1
-    return np.where(single, radius[:, None], length), np.where(single, 0.0, offset)
 
 
 def _off_boresight_deg(bearing: np.ndarray, low: float, high: float) -> np.ndarray:
@@ -116,7 +105,7 @@ def share_table(
     hops = _hop_counts(apps, shortest, delta)
     radius = np.array([a.radius for a in apps])
     theta = np.array([a.theta for a in apps])
-    length, offset = _lengths_and_twists(radius, hops, delta)
+    length, offset = first_hops(radius, hops, delta)
     interior = (hops[None, :] == 1) | (length <= reach[:, None] * (1 + 1e-9))
     choices = [np.ones(len(apps))] if delta == 0 else [np.ones(len(apps)), -np.ones(len(apps))]
     if sides is not None:

@@ -118,6 +118,23 @@ def first_hop_bearing(theta: float, hops: int, delta: float, side: int) -> float
     return theta + side * (delta - twist)
 
 
+def first_hops(
+    radius: np.ndarray, hops: np.ndarray, delta: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """First-hop length and bearing offset ``delta - twist`` for every (chain, hop count).
+
+    The vectorized :func:`hop_length` and :func:`first_hop_bearing` (without the side):
+    arrays of shape ``(len(radius), len(hops))``; one hop is the straight link (offset 0).
+    """
+    n = hops.astype(float)[None, :]
+    odd = (hops % 2).astype(float)[None, :]
+    length = radius[:, None] / np.sqrt(n * n * math.cos(delta) ** 2 + odd * math.sin(delta) ** 2)
+    twist = np.where(odd > 0, np.arctan(math.tan(delta) / n), 0.0)
+    offset = np.broadcast_to(delta - twist, length.shape)
+    single = hops[None, :] == 1
+    return np.where(single, radius[:, None], length), np.where(single, 0.0, offset)
+
+
 def chain_yaw(layout: RadioLayout, bearing_in: float, bearing_out: float) -> float:
     """Yaw of a relay with two neighbours that minimizes the larger off-boresight angle.
 

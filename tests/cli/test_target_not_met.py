@@ -3,30 +3,20 @@
 from __future__ import annotations
 
 import json
-import subprocess
 from pathlib import Path
 
 import pytest
 
 from skyhaul_opt.bounds import gs_capacity_bound
-from skyhaul_opt.cli import main
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.heuristics import clock
 from skyhaul_opt.instance import read_instance
 
+from .test_bench_commands import in_process
+
 ROOT = Path(__file__).resolve().parents[2]
 # air-part reaches lambda ~0.81 only (~2 s); the GS capacity bound is 1.013
 UNREACHABLE = ROOT / "instances" / "paradise-enough" / "paradise-enough-z02-t08-a05.json"
-
-
-def in_process(capsys, *args) -> subprocess.CompletedProcess[str]:
-    """Run ``skyhaul ARGS`` through :func:`skyhaul_opt.cli.main` in this process."""
-    try:
-        code = main([str(a) for a in args])
-    except SystemExit as stop:
-        code = stop.code
-    captured = capsys.readouterr()
-    return subprocess.CompletedProcess(args, code, captured.out, captured.err)
 
 
 @pytest.fixture(autouse=True)
