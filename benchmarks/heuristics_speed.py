@@ -4,16 +4,27 @@ Instances follow the paper's large-scale simulation: applications scattered in a
 around the GS, demands uniform in 100-1000 Mbps, 3-radio relays, and a GS with unlimited radios
 (a second series gives the GS three radios, so that sessions share GS sectors, with demands of
 10-60 Mbps so that three radios can carry them). For each size
-(5, 10, 20, 40 applications) and method, the median wall time over the instances is reported,
-with the median relays; infeasible draws (a method finds no configuration) are counted, not
-timed. The growth of two-step's time is fitted against applications, sessions per GS sector
-and relays per sector, to set against the paper's ``O(M (K^3 + N^3))``.
+(5, 10, 20, 40, 80 applications) and method, the median wall time over the instances is
+reported, with the median relays; infeasible draws (a method finds no configuration; for the
+chain methods two-step, air-part and maxcap this includes ``TargetNotMetError``, a run that
+did not reach lambda 1) are counted, not timed. The growth of two-step's time is fitted against
+applications, sessions per GS sector and relays per sector, to set against the paper's
+``O(M (K^3 + N^3))``.
+
+In the 3-radio series two-step also runs with the old exhaustive GS yaw search
+(``yaw_search="exhaustive"``), right after the default cached one on the same instance, so the
+two are timed side by side in one run; the script stops with an error if they ever return
+different configurations. (With an unlimited GS the radial step always takes the exhaustive
+search, so there is nothing to compare.)
 
 Run from the repository root::
 
     python benchmarks/heuristics_speed.py        # writes benchmarks/results/heuristics/
 
-Options: ``--instances N`` per size (default 10), ``--sizes 5 10 20 40``.
+Options: ``--instances N`` per size (default 10), ``--sizes 5 10 20 40 80``,
+``--largest-instances N`` at the largest size (default: ``--instances``),
+``--exhaustive-up-to N`` (the exhaustive search runs at sizes up to N apps, default 80),
+``--seed S`` (default 1), ``--out DIR`` (default benchmarks/results/heuristics/).
 """
 
 from __future__ import annotations
@@ -27,7 +38,7 @@ from pathlib import Path
 import numpy as np
 from _common import provenance, write_csv
 
-from skyhaul_opt.errors import NoSolutionError
+from skyhaul_opt.errors import NoSolutionError, TargetNotMetError
 from skyhaul_opt.instance import instance_from_document
 from skyhaul_opt.instance.random_instances import random_document
 from skyhaul_opt.methods import get_method
@@ -36,45 +47,112 @@ from skyhaul_opt.verifier import verify
 
 OUT = Path(__file__).resolve().parent / "results" / "heuristics"
 METHODS = ("two-step", "air-part", "maxcap", "steiner-mst", "min-drone")
+EXHAUSTIVE = "two-step (exhaustive yaw search)"
+HEADER = [
+    "gs_radios",
+    "apps",
+    "instance",
+    "method",
+    "seconds",
+    "relays",
+    "feasible",
+    "sessions_per_sector",
+    "radial_relays_per_sector",
+    "outcome",
+    "elapsed_seconds",
+    "radial_seconds",
+]
+# outcome: "configuration", "target not met" (TargetNotMetError) or "no solution";
+# elapsed_seconds: the run's wall time whatever its outcome; radial_seconds: the radial step's
+# share of it (its GS yaw search, the part the two searches differ in), chain methods only
+OK, NOT_MET, NONE = "configuration", "target not met", "no solution"
 
 
-def run(sizes, count, gs_radios, seed, demand):
-    """Rows of (series, size, instance, method, seconds, relays, feasible, K, N)."""
+class SearchMismatchError(RuntimeError):
+    """The cached and the exhaustive GS yaw search returned different results."""
+
+
+def _attempt(name, instance, target, **options):
+    """(seconds, output, outcome): ``output`` is the best configuration's, or ``None``."""
+    method = get_method(name)
+    begin = time.perf_counter()
+    try:
+        out = method.run(instance, target, **options)
+    except TargetNotMetError as error:
+        return time.perf_counter() - begin, error.output, NOT_MET
+    except NoSolutionError:
+        return time.perf_counter() - begin, None, NONE
+    return time.perf_counter() - begin, out, OK
+
+
+def _row(series, size, k, name, instance, target, attempt):
+    seconds, out, outcome = attempt
+    if outcome != OK:
+        return (series, size, k, name, None, None, False, None, None, outcome, seconds, None)
+    report = verify(instance, out.configuration, target=target, fairness=False)
+    sectors = len({v for v in _sectors(instance, out).values()}) or 1
+    return (
+        series,
+        size,
+        k,
+        name,
+        seconds,
+        out.configuration.relay_count,
+        report.feasible,
+        len(instance.sessions) / sectors,
+        out.statistics.get("radial_relays", out.configuration.relay_count) / sectors,
+        outcome,
+        seconds,
+        out.statistics.get("radial_seconds"),
+    )
+
+
+def _same(new, old, where: str) -> None:
+    """Raise :class:`SearchMismatchError` unless both searches gave the same result."""
+    (_, new_out, new_outcome), (_, old_out, old_outcome) = new, old
+    if new_outcome != old_outcome:
+        raise SearchMismatchError(
+            f"{where}: cached search: {new_outcome}, exhaustive: {old_outcome}"
+        )
+    if new_out is None or old_out is None:
+        if (new_out is None) != (old_out is None):
+            raise SearchMismatchError(f"{where}: only one search kept a best configuration")
+        return
+    a, b = new_out.configuration, old_out.configuration
+    if a.relay_count != b.relay_count or a != b:
+        raise SearchMismatchError(
+            f"{where} ({new_outcome}): the cached search's configuration ({a.relay_count}"
+            f" relays, GS yaw {a.ground_station.yaw!r}) differs from the exhaustive search's"
+            f" ({b.relay_count} relays, GS yaw {b.ground_station.yaw!r})"
+        )
+
+
+def run(sizes, counts, gs_radios, seed, demand, exhaustive_sizes=()):
+    """Rows of ``HEADER``; two-step runs again with the exhaustive search at those sizes."""
     rows = []
+    series = str(gs_radios)
     for size in sizes:
         rng = np.random.default_rng(seed + size)
-        for k in range(count):
+        for k in range(counts[size]):
             document = random_document(
                 rng, f"n{size}-{k}", size, 900.0, gs_radios=gs_radios, demand_mbps=demand
             )
             instance = instance_from_document(document)
+            note = ""
             for name in METHODS:
-                method = get_method(name)
-                target = 0.0 if method.maximizes_lambda({}) else 1.0
-                begin = time.perf_counter()
-                try:
-                    out = method.run(instance, target)
-                except NoSolutionError:
-                    rows.append((str(gs_radios), size, k, name, None, None, False, None, None))
-                    continue
-                seconds = time.perf_counter() - begin
-                report = verify(instance, out.configuration, target=target, fairness=False)
-                sectors = len({v for v in _sectors(instance, out).values()}) or 1
-                rows.append(
-                    (
-                        str(gs_radios),
-                        size,
-                        k,
-                        name,
-                        seconds,
-                        out.configuration.relay_count,
-                        report.feasible,
-                        len(instance.sessions) / sectors,
-                        out.statistics.get("radial_relays", out.configuration.relay_count)
-                        / sectors,
+                target = get_method(name).default_target({})
+                attempt = _attempt(name, instance, target)
+                rows.append(_row(series, size, k, name, instance, target, attempt))
+                if name == "two-step" and size in exhaustive_sizes:
+                    old = _attempt(name, instance, target, yaw_search="exhaustive")
+                    where = f"gs {series}, {size} apps, instance {k} (seed {seed})"
+                    _same(attempt, old, where)
+                    rows.append(_row(series, size, k, EXHAUSTIVE, instance, target, old))
+                    note = (
+                        f" (two-step {attempt[0]:.2f} s cached, {old[0]:.2f} s exhaustive,"
+                        f" same result: {attempt[2]})"
                     )
-                )
-            print(f"gs {gs_radios}, {size} apps, instance {k}: done", flush=True)
+            print(f"gs {gs_radios}, {size} apps, instance {k}: done{note}", flush=True)
     return rows
 
 
@@ -89,19 +167,127 @@ def _slope(x, y) -> float:
     return float(np.polyfit(x, y, 1)[0])
 
 
-def report(rows, args) -> str:
+def _sizes(values) -> str:
+    return ", ".join(map(str, values))
+
+
+def _command(args) -> str:
+    """The command line that reproduces the run (defaults of seed and out left out)."""
+    parts = [
+        "python benchmarks/heuristics_speed.py",
+        f"--instances {args.instances}",
+        f"--sizes {' '.join(map(str, args.sizes))}",
+    ]
+    if args.largest_instances is not None:
+        parts.append(f"--largest-instances {args.largest_instances}")
+    parts.append(f"--exhaustive-up-to {args.exhaustive_up_to}")
+    if args.seed != 1:
+        parts.append(f"--seed {args.seed}")
+    if args.out != OUT:
+        parts.append(f"--out {args.out}")
+    return " ".join(parts)
+
+
+def _comparison(rows, series, sizes) -> list[str]:
+    """The cached and the exhaustive search side by side, per size, and their growth."""
+    pick = {
+        (r[1], r[2], r[3]): r for r in rows if r[0] == series and r[3] in ("two-step", EXHAUSTIVE)
+    }
+    lines = [
+        "### Two-step: cached vs exhaustive GS yaw search",
+        "",
+        "Measured side by side in one run: on each instance two-step ran with the cached search"
+        " (the default) and right after with the old exhaustive one (`yaw_search="
+        '"exhaustive"`); on every instance both returned the same result (relay count and'
+        " configuration equal, also for the best configuration of a run that did not reach"
+        " lambda 1; the script stops otherwise). Speed-up: the median over the instances of"
+        " each instance's exhaustive time / cached time, on instances where both found a"
+        " configuration; two-step's time includes its angular step, the same code in both"
+        " runs, so the radial step's own times (where the GS yaw search runs) are given too.",
+        "",
+        "| apps | instances | cached s | exhaustive s | median speed-up (old/new) |"
+        " radial step alone: cached s / exhaustive s, median speed-up |"
+        " did not reach lambda 1: count: cached s / exhaustive s |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    fitted = {"two-step": [], EXHAUSTIVE: []}
+    for size in sizes:
+        pairs = [
+            (pick[(size, k, "two-step")], pick[(size, k, EXHAUSTIVE)])
+            for (s, k, m) in pick
+            if s == size and m == EXHAUSTIVE
+        ]
+        count = len({k for (s, k, m) in pick if s == size})
+        if not pairs:
+            alone = [r[4] for (s, _, m), r in pick.items() if s == size and r[4] is not None]
+            cached = f"{statistics.median(alone):.3f}" if alone else "-"
+            lines.append(f"| {size} | {count} | {cached} | not run | - | - | - |")
+            continue
+        done = [(new, old) for new, old in pairs if new[4] is not None and old[4] is not None]
+        missed = [(new, old) for new, old in pairs if new[9] == NOT_MET]
+        failed = len(pairs) - len(done)
+        if done:
+            new_median = statistics.median(n[4] for n, _ in done)
+            old_median = statistics.median(o[4] for _, o in done)
+            ratio = statistics.median(o[4] / n[4] for n, o in done)
+            fitted["two-step"].append((size, new_median))
+            fitted[EXHAUSTIVE].append((size, old_median))
+            cells = [f"{new_median:.3f}", f"{old_median:.3f}", f"{ratio:.1f}x"]
+            radial = [(n[11], o[11]) for n, o in done if n[11] and o[11]]
+            cells.append(
+                f"{statistics.median(n for n, _ in radial):.3f}"
+                f" / {statistics.median(o for _, o in radial):.3f},"
+                f" {statistics.median(o / n for n, o in radial):.1f}x"
+                if radial
+                else "-"
+            )
+        else:
+            cells = ["-", "-", "-", "-"]
+        if failed:
+            cells[2] += f" ({len(done)} of {len(pairs)}; {failed} infeasible)"
+        if missed:
+            cells.append(
+                f"{len(missed)}: {statistics.median(n[10] for n, _ in missed):.3f}"
+                f" / {statistics.median(o[10] for _, o in missed):.3f}"
+            )
+        else:
+            cells.append("-")
+        lines.append(f"| {size} | {count} | " + " | ".join(cells) + " |")
+    if len(fitted[EXHAUSTIVE]) >= 2:
+        on = [s for s, _ in fitted[EXHAUSTIVE]]
+        cached = _slope(on, [t for _, t in fitted["two-step"]])
+        exhaustive = _slope(on, [t for _, t in fitted[EXHAUSTIVE]])
+        lines += [
+            "",
+            f"Over the sizes where both found configurations ({_sizes(on)} apps), two-step"
+            f" time grows as apps^{cached:.2f} with the cached search and as"
+            f" apps^{exhaustive:.2f} with the exhaustive one (least-squares fit of log median"
+            " time against log apps).",
+        ]
+    return [*lines, ""]
+
+
+def report(rows, args, counts, exhaustive_sizes, elapsed) -> str:
     """The Markdown report."""
+    per_size = ", ".join(f"{s} apps: {counts[s]}" for s in args.sizes)
+    where = f"{_sizes(exhaustive_sizes)} apps (3-radio series only)" if exhaustive_sizes else "none"
     lines = [
         "# Two-step and baselines: solve time by instance size",
         "",
-        f"- command: `python benchmarks/heuristics_speed.py --instances {args.instances}"
-        f" --sizes {' '.join(map(str, args.sizes))}`",
+        f"- command: `{_command(args)}`",
         f"- {provenance()}",
+        f"- run: instances per size and series {per_size} (seed {args.seed}); the exhaustive"
+        f" GS yaw search ran at {where}; total wall time {elapsed / 60:.1f} min",
         "- instances: applications scattered in a 900 m disc, 3-radio relays; series `unlimited`"
         " (the paper's GS, 100-1000 Mbps) and `3` (a GS with three radios, 10-60 Mbps so that"
         " its sectors can carry every session)",
         "- time: wall time of the method alone (the verifier run afterwards is not counted);"
         " median over the instances where the method found a configuration",
+        "- infeasible: the method returned no configuration at the target; for the chain"
+        " methods (two-step, air-part, maxcap) this means it did not reach lambda 1 (they then"
+        " raise TargetNotMetError with a best configuration at a lower lambda, not counted"
+        " here); the results CSV records each run's outcome and its wall time whatever the"
+        " outcome",
         "",
     ]
     for series in sorted({r[0] for r in rows}):
@@ -111,7 +297,8 @@ def report(rows, args) -> str:
             "| apps | " + " | ".join(f"{m} s (relays)" for m in METHODS) + " |",
             "|---|" + "---|" * len(METHODS),
         ]
-        for size in sorted({r[1] for r in rows if r[0] == series}):
+        sizes = sorted({r[1] for r in rows if r[0] == series})
+        for size in sizes:
             cells = []
             for m in METHODS:
                 done = [
@@ -143,41 +330,56 @@ def report(rows, args) -> str:
             per_n = [statistics.median(r[8] for r in two if r[1] == s) for s in by_size]
             lines += [
                 "",
-                f"two-step time grows as apps^{_slope(by_size, medians):.2f};"
+                f"two-step time grows as apps^{_slope(by_size, medians):.2f}"
+                f" (fit over {_sizes(by_size)} apps);"
                 f" sessions per GS sector K = {', '.join(f'{v:.1f}' for v in per_k)} and"
                 f" radial relays per sector N = {', '.join(f'{v:.1f}' for v in per_n)}"
                 f" give time ~ K^{_slope(per_k, medians):.2f} ~ N^{_slope(per_n, medians):.2f}"
                 " (the paper bounds it by O(M (K^3 + N^3))).",
             ]
         lines.append("")
+        if any(r[0] == series and r[3] == EXHAUSTIVE for r in rows):
+            lines += _comparison(rows, series, sizes)
     return "\n".join(lines)
 
 
 def main() -> int:
     """Run both series, print and write the report."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--instances", type=int, default=10)
-    parser.add_argument("--sizes", type=int, nargs="+", default=[5, 10, 20, 40])
+    parser.add_argument("--instances", type=int, default=10, help="instances per size")
+    parser.add_argument("--sizes", type=int, nargs="+", default=[5, 10, 20, 40, 80])
+    parser.add_argument(
+        "--largest-instances",
+        type=int,
+        default=None,
+        help="instances at the largest size (default: --instances)",
+    )
+    parser.add_argument(
+        "--exhaustive-up-to",
+        type=int,
+        default=80,
+        metavar="APPS",
+        help="run the exhaustive GS yaw search at sizes up to this many apps (default 80)",
+    )
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--out", type=Path, default=OUT, help="output folder")
     args = parser.parse_args()
-    rows = run(args.sizes, args.instances, "unlimited", args.seed, (100.0, 1000.0))
+    if args.instances < 1 or (args.largest_instances is not None and args.largest_instances < 1):
+        parser.error("--instances and --largest-instances must be at least 1")
+    args.sizes = sorted(set(args.sizes))
+    counts = {size: args.instances for size in args.sizes}
+    if args.largest_instances is not None:
+        counts[args.sizes[-1]] = args.largest_instances
+    exhaustive_sizes = [s for s in args.sizes if s <= args.exhaustive_up_to]
+    begin = time.perf_counter()
+    rows = run(args.sizes, counts, "unlimited", args.seed, (100.0, 1000.0))
     # three GS radios must carry every session: lighter demands keep the sectors feasible
-    rows += run(args.sizes, args.instances, 3, args.seed, (10.0, 60.0))
-    OUT.mkdir(parents=True, exist_ok=True)
-    text = report(rows, args)
-    atomic_write_text(OUT / "report.md", text)
-    header = [
-        "gs_radios",
-        "apps",
-        "instance",
-        "method",
-        "seconds",
-        "relays",
-        "feasible",
-        "sessions_per_sector",
-        "radial_relays_per_sector",
-    ]
-    write_csv(OUT / "results.csv", header, rows)
+    rows += run(args.sizes, counts, 3, args.seed, (10.0, 60.0), exhaustive_sizes)
+    elapsed = time.perf_counter() - begin
+    args.out.mkdir(parents=True, exist_ok=True)
+    text = report(rows, args, counts, exhaustive_sizes, elapsed)
+    atomic_write_text(args.out / "report.md", text)
+    write_csv(args.out / "results.csv", HEADER, rows)
     print(text)
     return 0
 
