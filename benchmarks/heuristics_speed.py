@@ -207,7 +207,7 @@ def _comparison(rows, series, sizes) -> list[str]:
         "",
         "| apps | instances | cached s | exhaustive s | median speed-up (old/new) |"
         " radial step alone: cached s / exhaustive s, median speed-up |"
-        " did not reach lambda 1: count: cached s / exhaustive s |",
+        " did not reach lambda 1: count: cached s / exhaustive s, median speed-up |",
         "|---|---|---|---|---|---|---|",
     ]
     fitted = {"two-step": [], EXHAUSTIVE: []}
@@ -248,7 +248,8 @@ def _comparison(rows, series, sizes) -> list[str]:
         if missed:
             cells.append(
                 f"{len(missed)}: {statistics.median(n[10] for n, _ in missed):.3f}"
-                f" / {statistics.median(o[10] for _, o in missed):.3f}"
+                f" / {statistics.median(o[10] for _, o in missed):.3f},"
+                f" {statistics.median(o[10] / n[10] for n, o in missed):.1f}x"
             )
         else:
             cells.append("-")
