@@ -24,7 +24,9 @@ wall-clock budget (``SIGALRM`` raising a private ``BaseException``) and an addre
 - no exception other than ``SystemExit`` escapes ``main`` ("traceback");
 - the run ends within the time budget ("hang") and the memory budget ("memory");
 - a run that fails changes nothing in its folder, and no run leaves a temporary file behind
-  ("partial output");
+  ("partial output"); the one exception is ``solve`` with exit 3 and "best verified" on stderr
+  (issue 11: the target was not met, and the best verified configuration is written), which may
+  write its ``-o`` file only, and that file must be a complete solution;
 - no ``RuntimeWarning`` (or other warning Python shows by default) is emitted
   ("warning leaked").
 
@@ -1316,7 +1318,11 @@ def run_argv(
         violations.append(("hang", f"still running after {seconds:g} s"))
     changed = sorted(k for k in before.keys() | after.keys() if before.get(k) != after.get(k))
     stray = sorted(k for k in after.keys() - before.keys() if ".tmp" in Path(k).name)
-    if code not in (0, None) and changed:
+    if (
+        code not in (0, None)
+        and changed
+        and not _best_below_target(folder, argv, code, outcome, changed)
+    ):
         violations.append(("partial output", f"exit {code} but changed {', '.join(changed)[:200]}"))
     elif stray:
         violations.append(("partial output", f"temporary file left: {', '.join(stray)[:200]}"))
@@ -1347,6 +1353,24 @@ def seed_bank() -> SeedBank:
     """The process's seed bank (built on first use, in a temporary folder)."""
     folder = Path(tempfile.mkdtemp(prefix="skyhaul-fuzz-seeds-"))
     return SeedBank(folder)
+
+
+def _best_below_target(folder: Path, argv, code: int | None, outcome, changed: list[str]) -> bool:
+    """Whether a failed run's changes are solve's complete best solution below the target."""
+    if code != 3 or not argv or argv[0] != "solve" or "best verified:" not in outcome.stderr:
+        return False
+    options = list(argv)
+    targets = {options[k + 1] for k, word in enumerate(options[:-1]) if word in ("-o", "--output")}
+    if set(changed) - {Path(t).name for t in targets} - set(targets):
+        return False
+    from skyhaul_opt.configuration.files import read_solution
+
+    try:
+        for name in changed:
+            read_solution(folder / name)
+    except Exception:  # an unreadable file is partial output
+        return False
+    return True
 
 
 def run_case(case: Case, *, seconds: float, memory_bytes: int = 4096 * _MIB) -> Outcome:
