@@ -253,7 +253,10 @@ def run(args: argparse.Namespace) -> int:
     done = len(names & set(results.completed()))
     kept = done
     if folder.staged:
-        kept = len(names & set(ResultsFile(out / f"{args.kind}.csv", fields).completed()))
+        try:
+            kept = len(names & set(ResultsFile(out / f"{args.kind}.csv", fields).completed()))
+        except InputError:
+            kept = 0  # results in an older format: the fresh run replaces them all the same
     notice = _start_notice(folder, args.fresh, done, len(paths), kept)
     if notice and not args.quiet:
         print(notice, file=sys.stderr)

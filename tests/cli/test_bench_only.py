@@ -53,3 +53,13 @@ def test_only_refuses_what_it_cannot_do(suite, tmp_path, capsys, extra, problem)
     result = in_process(capsys, "bench", "sim", suite, "--out", out, *extra)
     assert_one_line_error(result, "--only", problem)
     assert not (out / "sim.csv").exists()
+
+
+def test_fresh_replaces_results_in_an_older_format(suite, tmp_path, capsys):
+    """--fresh over a CSV with other columns (an older version's) runs and replaces it."""
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "sim.csv").write_text("task,task_rows,instance,apps,method,status\n")
+    result = in_process(capsys, "bench", "sim", suite, "--out", out, "--quiet", "--fresh")
+    assert result.returncode == 0, result.stderr
+    assert len(_instances(out)) == 3
