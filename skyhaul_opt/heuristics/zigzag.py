@@ -118,9 +118,7 @@ def first_hop_bearing(theta: float, hops: int, delta: float, side: int) -> float
     return theta + side * (delta - twist)
 
 
-def first_hops(
-    radius: np.ndarray, hops: np.ndarray, delta: float
-) -> tuple[np.ndarray, np.ndarray]:
+def first_hops(radius: np.ndarray, hops: np.ndarray, delta: float) -> tuple[np.ndarray, np.ndarray]:
     """First-hop length and bearing offset ``delta - twist`` for every (chain, hop count).
 
     The vectorized :func:`hop_length` and :func:`first_hop_bearing` (without the side):
