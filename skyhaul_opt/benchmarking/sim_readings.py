@@ -24,14 +24,14 @@ from pathlib import Path
 
 from skyhaul_opt.benchmarking.run_folder import read_results, recorded_context
 from skyhaul_opt.benchmarking.sim import FIELDS, METHODS
-from skyhaul_opt.benchmarking.sim_report import (
+from skyhaul_opt.benchmarking.sim_figures import (
     OPTIONAL_FIELDS,
     ClaimFigure,
     method_outcomes,
     paper_claims,
-    paradise_readings,
     reachability,
 )
+from skyhaul_opt.benchmarking.sim_report import paradise_readings
 from skyhaul_opt.benchmarking.summary import fmt
 from skyhaul_opt.instance.model import Instance, RadioLayout
 from skyhaul_opt.safe_output import atomic_write_text

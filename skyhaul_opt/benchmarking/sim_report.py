@@ -1,430 +1,28 @@
 """The Markdown report and the two CDF panels of ``skyhaul bench sim``.
 
-A row's ``status`` is ``ok`` (the method reached ``lambda = 1``; Steiner-MST runs without a
-target, so every verified Steiner-MST row is ``ok``), ``target not met`` (the method could not
-reach ``lambda = 1``; the row carries its best verified configuration at a lower ``lambda``),
-or no result (``no solution``, ``infeasible``, ``error (...)``). Its ``bound`` is the instance's
-GS capacity bound on ``lambda`` (:func:`skyhaul_opt.bounds.gs_capacity_bound`): below 1 it
-proves ``lambda = 1`` unreachable; results made before that column have none (unknown).
-
-The figures are computed by public functions (:func:`method_outcomes`,
-:func:`reachability`, :func:`paired_relays`, :func:`paper_claims`) so that other reports
-(``benchmarks/sim_readings.py``) take the same arithmetic over the same rows.
+The figures come from :mod:`.sim_figures` (see it for what each row's ``status`` and
+``bound`` mean); this module lays them out, says which GS reading the suite is, and writes the
+report and the plot.
 """
 
 from __future__ import annotations
 
-import math
-from collections import Counter
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 from skyhaul_opt.benchmarking.sim import METHODS
+from skyhaul_opt.benchmarking.sim_figures import (
+    VERIFIED,
+    method_outcomes,
+    paper_claims,
+    percent,
+    reachability,
+    rows_of,
+    sizes_of,
+)
 from skyhaul_opt.benchmarking.summary import fmt, mean, median, number, values
 from skyhaul_opt.safe_output import atomic_write_text
 from skyhaul_opt.suites.paradise import SUITE_RULES, parse_gs_radios
-
-PAPER_STEINER_SATISFACTION = {5: 75.0, 10: 45.0, 20: 22.0}
-CHAIN_METHODS = ("maxcap", "air-part", "two-step")
-"""The methods run at the target ``lambda = 1`` (Steiner-MST has no target)."""
-VERIFIED = ("ok", "target not met")
-"""The statuses of rows that carry a verified configuration."""
-LAMBDA_TOLERANCE = 1e-6
-"""Two lambdas this close are equal; a lambda this close to 1 is 1."""
-BOUND_TOLERANCE = 1e-9
-"""A bound below ``1 - BOUND_TOLERANCE`` proves ``lambda = 1`` unreachable."""
-OPTIONAL_FIELDS = ("bound",)
-"""Columns of ``sim.csv`` that older results lack (their bound is unknown)."""
-
-
-def _rows(rows: Sequence[dict], method: str, size: int, statuses=("ok",)) -> list[dict]:
-    """The rows of ``method`` at ``size`` applications with one of ``statuses`` (None: all)."""
-    return [
-        r
-        for r in rows
-        if r["method"] == method
-        and int(r["apps"]) == size
-        and (statuses is None or r["status"] in statuses)
-    ]
-
-
-def _sizes(rows: Sequence[dict]) -> list[int]:
-    return sorted({int(r["apps"]) for r in rows})
-
-
-def _by_instance(rows: Sequence[dict], size: int) -> dict[str, list[dict]]:
-    found: dict[str, list[dict]] = {}
-    for r in rows:
-        if int(r["apps"]) == size:
-            found.setdefault(r["instance"], []).append(r)
-    return found
-
-
-def _percent(value: float | None, digits: int = 1) -> str:
-    return f"{fmt(value, digits)} %" if value is not None else "-"
-
-
-@dataclass(frozen=True)
-class Outcomes:
-    """How one method fared on the instances of one size.
-
-    Attributes
-    ----------
-    instances
-        Rows of the method at that size (one per instance).
-    ok
-        Rows that reached ``lambda = 1`` (Steiner-MST: every verified row).
-    not_met_lambdas
-        The best verified ``lambda`` of each ``target not met`` row.
-    no_result
-        The other rows, counted by status (``no solution``, ``infeasible``, ``error (...)``).
-    """
-
-    instances: int
-    ok: int
-    not_met_lambdas: tuple[float, ...]
-    no_result: dict[str, int]
-
-    @property
-    def not_met(self) -> int:
-        """Rows that could not reach ``lambda = 1`` but carry a configuration."""
-        return len(self.not_met_lambdas)
-
-    @property
-    def no_results(self) -> int:
-        """Rows without a verified configuration."""
-        return sum(self.no_result.values())
-
-    @property
-    def median_not_met(self) -> float | None:
-        """Median best ``lambda`` of the ``target not met`` rows (``None`` when there is none)."""
-        return median(self.not_met_lambdas)
-
-    @property
-    def min_not_met(self) -> float | None:
-        """Smallest best ``lambda`` of the ``target not met`` rows."""
-        return min(self.not_met_lambdas) if self.not_met_lambdas else None
-
-
-def method_outcomes(rows: Sequence[dict], method: str, size: int) -> Outcomes:
-    """Count ``method``'s outcomes at ``size`` applications.
-
-    Parameters
-    ----------
-    rows
-        Result rows as read back from ``sim.csv`` (strings).
-    method, size
-        Which method, and the number of applications.
-
-    Returns
-    -------
-    Outcomes
-        ok, target not met (with their best lambdas) and no-result counts.
-    """
-    mine = _rows(rows, method, size, None)
-    lambdas = values([r for r in mine if r["status"] == "target not met"], "lambda")
-    others = Counter(r["status"] for r in mine if r["status"] not in VERIFIED)
-    ok = sum(1 for r in mine if r["status"] == "ok")
-    return Outcomes(len(mine), ok, tuple(lambdas), dict(sorted(others.items())))
-
-
-@dataclass(frozen=True)
-class Reachability:
-    """Whether ``lambda = 1`` was reached, proven unreachable or not found, on one size.
-
-    Attributes
-    ----------
-    instances
-        Instances of that size with results.
-    bound_known
-        Instances whose rows carry a GS capacity bound (``inf`` counts as known).
-    proven_unreachable
-        Instances whose bound is below 1: no configuration reaches ``lambda = 1``.
-    reached
-        Instances where at least one chain method (MaxCap, Air-Part, two-step) reached it.
-    not_found
-        Instances where no chain method reached ``lambda = 1`` and it is not proven
-        unreachable (the bound is at least 1, or unknown).
-    above_bound
-        Verified rows whose ``lambda`` exceeds their instance's bound (a bug if not 0).
-    """
-
-    instances: int
-    bound_known: int
-    proven_unreachable: int
-    reached: int
-    not_found: int
-    above_bound: int
-
-
-def instance_bound(rows: Sequence[dict]) -> float | None:
-    """The GS capacity bound of an instance's rows (``None``: no row records one)."""
-    for r in rows:
-        bound = number(r.get("bound"))
-        if bound is not None:
-            return bound
-    return None
-
-
-def proven_unreachable(bound: float | None) -> bool:
-    """Whether a GS capacity bound proves ``lambda = 1`` unreachable (``None``: unknown)."""
-    return bound is not None and bound < 1 - BOUND_TOLERANCE
-
-
-def _above_bound(row: dict) -> bool:
-    lam, bound = number(row["lambda"]), number(row.get("bound"))
-    if row["status"] not in VERIFIED or lam is None or bound is None or math.isinf(bound):
-        return False
-    return lam > bound + BOUND_TOLERANCE * max(1.0, bound)
-
-
-def reachability(rows: Sequence[dict], size: int) -> Reachability:
-    """Per instance of ``size`` applications: reached, proven unreachable or not found.
-
-    Parameters
-    ----------
-    rows
-        Result rows (strings); a missing or empty ``bound`` is unknown.
-    size
-        The number of applications.
-
-    Returns
-    -------
-    Reachability
-        The counts.
-    """
-    known = proven = reached = not_found = above = 0
-    for mine in _by_instance(rows, size).values():
-        bound = instance_bound(mine)
-        known += bound is not None
-        proven += proven_unreachable(bound)
-        hit = any(r["method"] in CHAIN_METHODS and r["status"] == "ok" for r in mine)
-        reached += hit
-        not_found += not hit and not proven_unreachable(bound)
-        above += sum(1 for r in mine if _above_bound(r))
-    return Reachability(len(_by_instance(rows, size)), known, proven, reached, not_found, above)
-
-
-@dataclass(frozen=True)
-class Pairing:
-    """Relays of a method against another's, on the instances where both served alike.
-
-    Attributes
-    ----------
-    pairs
-        ``(relays of better, relays of worse)`` per paired instance.
-    unequal
-        Instances where both returned a verified configuration at different lambdas (not
-        compared); 0 for the pairing at ``lambda = 1``.
-    """
-
-    pairs: tuple[tuple[float, float], ...]
-    unequal: int = 0
-
-    @property
-    def n(self) -> int:
-        """Paired instances."""
-        return len(self.pairs)
-
-    @property
-    def reductions(self) -> list[float]:
-        """Per paired instance, ``1 - better / worse`` in % (left out where worse has none)."""
-        return [100.0 * (1.0 - b / w) for b, w in self.pairs if w > 0]
-
-    @property
-    def median_reduction(self) -> float | None:
-        """Median per-instance reduction (%)."""
-        return median(self.reductions)
-
-    @property
-    def of_means(self) -> float | None:
-        """``1 - mean(better) / mean(worse)`` over the paired instances (%)."""
-        low, high = mean([b for b, _ in self.pairs]), mean([w for _, w in self.pairs])
-        return None if not high or low is None else 100.0 * (1.0 - low / high)
-
-
-def paired_relays(
-    rows: Sequence[dict], better: str, worse: str, size: int, at_one: bool = True
-) -> Pairing:
-    """Pair ``better``'s relays with ``worse``'s per instance of ``size`` applications.
-
-    Parameters
-    ----------
-    rows
-        Result rows (strings).
-    better, worse
-        The method expected to use fewer relays, and the one it is set against.
-    size
-        The number of applications.
-    at_one
-        Pair the instances where both reached ``lambda = 1``; otherwise every instance where
-        both returned a verified configuration and their lambdas agree within
-        :data:`LAMBDA_TOLERANCE` (the others are counted in ``unequal``).
-
-    Returns
-    -------
-    Pairing
-        The relay pairs.
-    """
-    statuses = ("ok",) if at_one else VERIFIED
-    found: dict[str, dict[str, dict]] = {}
-    for method in (better, worse):
-        for r in _rows(rows, method, size, statuses):
-            found.setdefault(r["instance"], {})[method] = r
-    pairs, unequal = [], 0
-    for both in found.values():
-        if len(both) < 2:
-            continue
-        low, high = both[better], both[worse]
-        if abs(float(low["lambda"]) - float(high["lambda"])) > LAMBDA_TOLERANCE:
-            unequal += 1
-            continue
-        pairs.append((float(low["relays"]), float(high["relays"])))
-    return Pairing(tuple(pairs), unequal)
-
-
-@dataclass(frozen=True)
-class ClaimFigure:
-    """One of the paper's claims at one size, as measured on a suite's results.
-
-    Attributes
-    ----------
-    claim
-        The claim (a table row's label).
-    size
-        The number of applications.
-    paper
-        The paper's figure, as text (``-`` where it gives none).
-    ours
-        Our figure, as text (``-`` where there is no data).
-    n
-        The instances it is taken over.
-    over
-        Which instances those are.
-    """
-
-    claim: str
-    size: int
-    paper: str
-    ours: str
-    n: int
-    over: str
-
-
-STEINER_CLAIM = "Steiner-MST median traffic satisfaction"
-RATIO_CLAIM = "MaxCap relays / Steiner-MST relays (ratio of means)"
-FULL_CLAIM = "SkyHaul at 100 % satisfaction"
-REDUCTIONS = (
-    ("air-part", "maxcap", "Air-Part: fewer relays than MaxCap", "30-50 %"),
-    ("two-step", "air-part", "SkyHaul: fewer relays than Air-Part", "15-40 %"),
-)
-AT_ONE = " (of means; median per instance), both at lambda = 1"
-AT_EQUAL = " (median per instance), both verified at equal lambda"
-
-
-def _steiner_claim(rows: Sequence[dict], size: int) -> ClaimFigure:
-    mine = values(_rows(rows, "steiner-mst", size), "satisfaction")
-    paper = PAPER_STEINER_SATISFACTION.get(size)
-    return ClaimFigure(
-        STEINER_CLAIM,
-        size,
-        f"{fmt(paper, 0)} %" if paper else "-",
-        _percent(None if not mine else 100 * median(mine)),
-        len(mine),
-        "instances where Steiner-MST returned a verified configuration",
-    )
-
-
-def _ratio_claim(rows: Sequence[dict], size: int) -> ClaimFigure:
-    steiner = {r["instance"]: float(r["relays"]) for r in _rows(rows, "steiner-mst", size)}
-    pairs = [
-        (float(r["relays"]), steiner[r["instance"]])
-        for r in _rows(rows, "maxcap", size)
-        if r["instance"] in steiner
-    ]
-    maxcap, tree = mean([m for m, _ in pairs]), mean([s for _, s in pairs])
-    ratio = None if not maxcap or not tree else maxcap / tree
-    return ClaimFigure(
-        RATIO_CLAIM,
-        size,
-        "about 4x" if size == 20 else "-",
-        f"{fmt(ratio, 2)}x" if ratio is not None else "-",
-        len(pairs),
-        "instances where MaxCap reached lambda = 1 and Steiner-MST returned a configuration",
-    )
-
-
-def _reduction_claims(rows: Sequence[dict], size: int) -> list[ClaimFigure]:
-    figures = []
-    for better, worse, claim, paper in REDUCTIONS:
-        one = paired_relays(rows, better, worse, size)
-        figures.append(
-            ClaimFigure(
-                claim + AT_ONE,
-                size,
-                paper,
-                f"{_percent(one.of_means)}; {_percent(one.median_reduction)}",
-                one.n,
-                f"instances where {better} and {worse} both reached lambda = 1",
-            )
-        )
-        equal = paired_relays(rows, better, worse, size, at_one=False)
-        unequal = f"; {equal.unequal} more at unequal lambdas" if equal.unequal else ""
-        figures.append(
-            ClaimFigure(
-                claim + AT_EQUAL,
-                size,
-                paper,
-                _percent(equal.median_reduction) + unequal,
-                equal.n,
-                f"instances where {better} and {worse} both returned a verified configuration"
-                f" at lambdas within {LAMBDA_TOLERANCE:g} of each other (both at lambda = 1, or"
-                " both short of it alike); instances at unequal lambdas are counted, not compared",
-            )
-        )
-    return figures
-
-
-def _full_claim(rows: Sequence[dict], size: int) -> ClaimFigure:
-    every = _rows(rows, "two-step", size, None)
-    full = sum(
-        1 for r in _rows(rows, "two-step", size) if float(r["lambda"]) >= 1 - LAMBDA_TOLERANCE
-    )
-    proven = sum(
-        1 for mine in _by_instance(every, size).values() if proven_unreachable(instance_bound(mine))
-    )
-    note = f" (lambda = 1 proven unreachable on {proven})" if proven else ""
-    return ClaimFigure(
-        FULL_CLAIM,
-        size,
-        "all",
-        f"{full}/{len(every)} instances{note}",
-        len(every),
-        "every instance with a two-step row (no result and target not met count as not at 100 %)",
-    )
-
-
-def paper_claims(rows: Sequence[dict]) -> list[ClaimFigure]:
-    """The paper's claims (section "Large Scale Simulations") as measured on ``rows``.
-
-    Parameters
-    ----------
-    rows
-        Result rows as read back from ``sim.csv`` (strings).
-
-    Returns
-    -------
-    list of ClaimFigure
-        Per claim, one figure per size, claims in the paper's order.
-    """
-    sizes = _sizes(rows)
-    figures = [_steiner_claim(rows, s) for s in sizes]
-    figures += [_ratio_claim(rows, s) for s in sizes]
-    reductions = [_reduction_claims(rows, s) for s in sizes]
-    for k in range(2 * len(REDUCTIONS)):
-        figures += [per_size[k] for per_size in reductions]
-    return figures + [_full_claim(rows, s) for s in sizes]
 
 
 def paradise_readings() -> dict[str, str]:
@@ -559,15 +157,15 @@ def _relay_table(rows: Sequence[dict], times: Sequence[dict], sizes: list[int]) 
     ]
     for method in METHODS:
         for size in sizes:
-            ok, verified = _rows(rows, method, size), _rows(rows, method, size, VERIFIED)
+            ok, verified = rows_of(rows, method, size), rows_of(rows, method, size, VERIFIED)
             satisfaction = sorted(100 * v for v in values(verified, "satisfaction"))
             tenth = satisfaction[int(0.1 * (len(satisfaction) - 1))] if satisfaction else None
-            names = {r["instance"] for r in _rows(rows, method, size, None)}
+            names = {r["instance"] for r in rows_of(rows, method, size, None)}
             lines.append(
                 f"| {method} | {size} | {fmt(mean(values(ok, 'relays')), 1)} |"
                 f" {fmt(median(values(ok, 'relays')), 1)} |"
                 f" {fmt(median(values(verified, 'relays')), 1)} |"
-                f" {_percent(median(satisfaction))} | {_percent(tenth)} |"
+                f" {percent(median(satisfaction))} | {percent(tenth)} |"
                 f" {fmt(median(_seconds(times, method, names)), 3)} |"
             )
     return lines
@@ -628,7 +226,7 @@ def sim_markdown(rows: Sequence[dict], times: Sequence[dict], context: dict) -> 
     str
         The Markdown.
     """
-    sizes = _sizes(rows)
+    sizes = sizes_of(rows)
     lines = [
         *_header(rows, context),
         *_outcome_table(rows, sizes),

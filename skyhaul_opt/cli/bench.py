@@ -296,7 +296,7 @@ def _recorded_results(
 ) -> tuple[list[dict[str, str]], list[dict[str, str]], dict[str, str]]:
     """The results in OUT and what their run recorded (errors: none, or another suite's)."""
     from skyhaul_opt.benchmarking.run_folder import read_results, recorded_context
-    from skyhaul_opt.benchmarking.sim_report import OPTIONAL_FIELDS
+    from skyhaul_opt.benchmarking.sim_figures import OPTIONAL_FIELDS
 
     csv = out / f"{args.kind}.csv"
     rows = read_results(csv, fields, OPTIONAL_FIELDS)

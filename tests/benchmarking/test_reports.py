@@ -374,7 +374,7 @@ def finite_rows(bound_column: bool = True) -> list[dict[str, str]]:
 
 def test_outcomes_count_ok_target_not_met_with_their_lambdas_and_no_result():
     """Per method: ok, target not met with the median and minimum best lambda, no result."""
-    from skyhaul_opt.benchmarking.sim_report import method_outcomes
+    from skyhaul_opt.benchmarking.sim_figures import method_outcomes
 
     maxcap = method_outcomes(finite_rows(), "maxcap", 5)
     assert (maxcap.instances, maxcap.ok, maxcap.not_met, maxcap.no_results) == (5, 1, 2, 2)
@@ -407,7 +407,7 @@ def test_relays_at_lambda_one_and_over_every_verified_row_are_told_apart():
 
 def test_reachability_counts_proven_unreachable_and_not_found():
     """Bound < 1 is proven unreachable; no chain method at 1 otherwise (or unknown) not found."""
-    from skyhaul_opt.benchmarking.sim_report import reachability
+    from skyhaul_opt.benchmarking.sim_figures import reachability
 
     r = reachability(finite_rows(), 5)
     assert (r.instances, r.bound_known, r.proven_unreachable) == (5, 4, 1)
@@ -423,7 +423,7 @@ def test_reachability_counts_proven_unreachable_and_not_found():
 
 def test_a_verified_lambda_above_the_bound_is_flagged():
     """A verified configuration above its instance's rigorous bound is counted (a bug sign)."""
-    from skyhaul_opt.benchmarking.sim_report import reachability
+    from skyhaul_opt.benchmarking.sim_figures import reachability
 
     rows = finite_rows()
     for r in rows:
@@ -434,7 +434,7 @@ def test_a_verified_lambda_above_the_bound_is_flagged():
 
 def test_results_without_a_bound_column_have_unknown_bounds():
     """Old CSVs have no bound: nothing is proven unreachable, and the report says so."""
-    from skyhaul_opt.benchmarking.sim_report import reachability
+    from skyhaul_opt.benchmarking.sim_figures import reachability
 
     rows = finite_rows(bound_column=False)
     r = reachability(rows, 5)
@@ -445,7 +445,7 @@ def test_results_without_a_bound_column_have_unknown_bounds():
 
 def test_pairings_at_lambda_one_and_at_equal_lambda_state_their_n():
     """Both at lambda 1; or both verified at equal lambdas (unequal ones counted, not compared)."""
-    from skyhaul_opt.benchmarking.sim_report import paired_relays
+    from skyhaul_opt.benchmarking.sim_figures import paired_relays
 
     rows = finite_rows()
     air = paired_relays(rows, "air-part", "maxcap", 5)
@@ -497,7 +497,7 @@ def test_a_re_rendered_report_says_so_under_the_original_provenance():
 
 def test_the_claims_name_the_instances_they_are_taken_over():
     """paper_claims: every claim at every size, each with its n and what n counts."""
-    from skyhaul_opt.benchmarking.sim_report import paper_claims
+    from skyhaul_opt.benchmarking.sim_figures import paper_claims
 
     figures = paper_claims(sim_rows())
     assert len(figures) == 7 * 2  # 7 claims (2 pairings per reduction), 2 sizes
