@@ -31,8 +31,9 @@ from skyhaul_opt.bounds import gs_capacity_bound
 from skyhaul_opt.configuration.model import Configuration, SolverOutput
 from skyhaul_opt.errors import NoSolutionError, TargetNotMetError
 from skyhaul_opt.heuristics.best_lambda import highest_reachable
+from skyhaul_opt.heuristics.chains import realize
 from skyhaul_opt.heuristics.clock import STOPPED, RunClock
-from skyhaul_opt.heuristics.radial import realize, sectors_at, yaw_candidates
+from skyhaul_opt.heuristics.radial import sectors_at, yaw_candidates
 from skyhaul_opt.heuristics.sector_planner import ChainPlan, SectorPlanner
 from skyhaul_opt.heuristics.solve_orient import solve_orient
 from skyhaul_opt.heuristics.zigzag import half_turn
