@@ -125,7 +125,9 @@ def serving_radio(
     nearest = size.min(axis=-1, keepdims=True) if size.shape[-1] else size
     # argmax returns the first True: the lowest radio among the tied ones
     radio = np.argmax(size <= nearest + SECTOR_TIE_TOL_RAD, axis=-1)
-    alpha = np.take_along_axis(diffs, radio[..., None], axis=-1)[..., 0]
+    # the serving radio's entry of each row (take_along_axis, without its index building)
+    rows = diffs.reshape(-1, diffs.shape[-1])
+    alpha = rows[np.arange(rows.shape[0]), radio.reshape(-1)].reshape(radio.shape)
     return radio, alpha
 
 

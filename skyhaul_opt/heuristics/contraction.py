@@ -46,6 +46,8 @@ PROBE = 5  # probe points per axis
 REFINE_YAWS = 72
 # candidates whose coarse-grid lambda is below this share of the target are skipped
 SCREEN = 0.85
+# a link this far below the threshold (Mbps) is below it by any rounding of its angles
+LOST_LINK_MARGIN_MBPS = 1e-6
 
 
 @dataclass
@@ -284,14 +286,31 @@ class Contractor:
         trial, new = self._trial(i, j, point)
         trial.orient(new, optimistic=True)
         trial.aim_applications()
-        for other in sorted(trial.neighbours(new)):
+        around = sorted(trial.neighbours(new))
+        for k, other in enumerate(around):
             trial.orient(other)
+            if self._lost_link(trial, other, {new, *around[k + 1 :]}):
+                return False  # the verifier would reject it: no need to orient the rest
         trial.orient(new)
         configuration = trial.configuration()
         if not verify(self.instance, configuration, target=self.target, fairness=False).feasible:
             return False
         self.working = trial
         return True
+
+    def _lost_link(self, trial: Working, node: str, unsettled: set[str]) -> bool:
+        """Whether a link of ``node`` to a node whose yaw is final is clearly below threshold.
+
+        Such a link keeps its capacity through the rest of the acceptance (neither end turns
+        again), and the verifier rejects a configuration with a link below the threshold; the
+        margin keeps rounding differences from deciding.
+        """
+        floor = self.instance.profile.threshold - LOST_LINK_MARGIN_MBPS
+        return any(
+            trial.raw_capacity(node, other) < floor
+            for other in sorted(trial.neighbours(node))
+            if other not in unsettled
+        )
 
     def _refined_point(self, i: str, j: str, start: np.ndarray, region) -> np.ndarray | None:
         """The point of the region maximizing the new relay's optimistic lambda."""

@@ -127,11 +127,13 @@ def relax(hops: FirstHops, shortest: float, margin: float = 0.0) -> np.ndarray |
         peak = np.where((b > 0) & (a < 0), -b / (2 * a) + 1e-6, 0.0) * np.ones_like(longest)
     start = np.clip(np.maximum.reduce([low, h_cap, peak]), low, longest)
 
+    log_weight, log_load = np.log(hops.weight), np.log(hops.load)  # the same at every h
+
     def log_level(h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``log(w C^2 / (T h^2 S))`` with ``S = -C'``, and its derivative (negative)."""
         capacity = a * h * h + b * h + d
         slope = -(2 * a * h + b)
-        value = np.log(hops.weight) + 2 * np.log(capacity) - np.log(hops.load)
+        value = log_weight + 2 * np.log(capacity) - log_load
         value = value - 2 * np.log(h) - np.log(slope)
         return value, -2 * slope / capacity - 2 / h + 2 * a / slope
 

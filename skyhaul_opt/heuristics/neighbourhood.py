@@ -52,7 +52,8 @@ def worst_sector(
     with np.errstate(divide="ignore"):
         ratio = np.where(capacity > 0, loads / np.where(capacity > 0, capacity, 1.0), np.inf)
     own = np.empty_like(ratio)
-    for m in np.unique(radio):
+    # every radio index from the lowest to the highest in use (an absent one changes nothing)
+    for m in range(int(radio.min()), int(radio.max()) + 1) if radio.size else ():
         in_sector = radio == m
         if m < 0:  # dedicated radios: each link is its own sector
             own = np.where(in_sector, ratio, own)

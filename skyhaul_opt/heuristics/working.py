@@ -143,6 +143,24 @@ class Working:
             out.append(float(alpha))
         return np.array(out)
 
+    def raw_capacity(self, u: str, v: str) -> float:
+        """The capacity model's raw value (before threshold and cap) of the link ``u``-``v``.
+
+        Both ends' off-boresight angles follow from their stored yaws by the serving-radio
+        rule; an unlimited layout aims a radio exactly, and an application aims at ``v``.
+        """
+        delta = self.position[v] - self.position[u]
+        angles = []
+        for node, (dx, dy) in ((u, delta), (v, -delta)):
+            layout = self.layout(node)
+            if layout.unlimited or node in self.instance.application_index:
+                angles.append(0.0)
+                continue
+            _, alpha = serving_radio(math.atan2(dy, dx), self.yaw[node], layout.offsets_array)
+            angles.append(math.degrees(float(alpha)))
+        dist = math.hypot(delta[0], delta[1])
+        return float(self.instance.profile.raw(dist, angles[0], angles[1]))
+
     def orient(self, node: str, optimistic: bool = False) -> Orientation | None:
         """Solve_Orient at one relay or the GS (its new yaw is stored); None for others."""
         layout = self.layout(node)

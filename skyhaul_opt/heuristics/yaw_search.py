@@ -103,13 +103,13 @@ class _Pieces:
 
     def worst_load(self, yaws: np.ndarray, rows: np.ndarray) -> np.ndarray:
         """``max_m sum T_b / C_b`` at ``yaws[j]`` on interval ``rows[j]`` (inf: a link is lost)."""
-        p = self.hood.profile
-        u = self.sign[rows] * (self.alpha_mid[rows] - (yaws - self.middle[rows])[:, None]) * _DEG
-        raw = self.constant + (p.b * u + self.slope) * u
-        alive = raw >= p.threshold
-        ratio = self.hood.loads / np.where(alive, np.minimum(raw, p.cap), 1.0)
-        sums = np.einsum("jn,jnm->jm", np.where(alive, ratio, 0.0), self.sectors[rows])
-        return np.where(alive.all(axis=1), sums.max(axis=1), np.inf)
+        return self.rows(rows).worst_load(yaws)
+
+    def rows(self, rows: np.ndarray) -> _Rows:
+        """The pieces of the given intervals, gathered once for repeated evaluation."""
+        return _Rows(
+            self.sign[rows], self.alpha_mid[rows], self.middle[rows], self.sectors[rows], self
+        )
 
     def upper_bound(self, low: np.ndarray, high: np.ndarray) -> np.ndarray:
         """An upper bound of ``min_m lambda_m`` on each interval, from the best capacities."""
@@ -139,12 +139,38 @@ class _Pieces:
             return 1.0 / worst
 
 
+@dataclass(frozen=True)
+class _Rows:
+    """Some intervals' pieces, gathered: the golden-section loop evaluates them many times."""
+
+    sign: np.ndarray  # (J, N)
+    alpha_mid: np.ndarray  # (J, N)
+    middle: np.ndarray  # (J,)
+    sectors: np.ndarray  # (J, N, M)
+    pieces: _Pieces
+
+    def worst_load(self, yaws: np.ndarray) -> np.ndarray:
+        """``max_m sum T_b / C_b`` at ``yaws[j]`` on row ``j`` (inf: a link is lost)."""
+        pieces = self.pieces
+        p = pieces.hood.profile
+        u = self.sign * (self.alpha_mid - (yaws - self.middle)[:, None]) * _DEG
+        raw = pieces.constant + (p.b * u + pieces.slope) * u
+        alive = raw >= p.threshold
+        ratio = pieces.hood.loads / np.where(alive, np.minimum(raw, p.cap), 1.0)
+        sums = np.einsum("jn,jnm->jm", np.where(alive, ratio, 0.0), self.sectors)
+        return np.where(alive.all(axis=1), sums.max(axis=1), np.inf)
+
+
 def _golden(pieces: _Pieces, rows: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Golden-section minimization of the worst load on each row's ``[a, b]`` at once."""
-    while rows.size and np.max(b - a) > YAW_ATOL:
-        c = b - _GOLDEN * (b - a)
-        d = a + _GOLDEN * (b - a)
-        values = pieces.worst_load(np.concatenate([c, d]), np.concatenate([rows, rows]))
+    both = pieces.rows(np.concatenate([rows, rows]))  # every step evaluates c and d of each row
+    while rows.size:
+        width = b - a
+        if not np.max(width) > YAW_ATOL:  # (a nan width stops too)
+            break
+        c = b - _GOLDEN * width
+        d = a + _GOLDEN * width
+        values = both.worst_load(np.concatenate([c, d]))
         left_better = values[: len(c)] <= values[len(c) :]
         b = np.where(left_better, d, b)
         a = np.where(left_better, a, c)

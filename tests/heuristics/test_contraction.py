@@ -90,3 +90,31 @@ def test_pair_prescreen_only_rules_out_pairs_whose_region_is_empty(seed):
     for i, j in screened:
         _, centres, reach, _ = contractor._region(i, j)
         assert not np.all(np.isfinite(reach)) or len(contraction_points(centres, reach)) == 0
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_working_raw_capacity_is_the_verifiers_link_capacity(seed):
+    """The acceptance's early exit prices links as the verifier does.
+
+    ``Working.raw_capacity``, clipped by the profile, equals the capacity the verifier reports
+    for every link of a radial configuration (3-radio GS, random yaws), so a link the early
+    exit finds clearly below the threshold is one the verifier rejects.
+    """
+    from skyhaul_opt.verifier import verify
+
+    rng = np.random.default_rng(seed)
+    document = random_document(rng, f"raw-{seed}", 6, 600.0, gs_radios=3, demand_mbps=(50, 300))
+    instance = instance_from_document(document)
+    radial = radial_step(instance, 0.5)
+    assert radial is not None
+    working = Working(instance, radial.configuration)
+    for node in working.relays:
+        working.yaw[node] = float(rng.uniform(0, 2 * math.pi))  # links off boresight too
+    report = verify(instance, working.configuration(), target=0.5, fairness=False)
+    where = {tuple(working.position[r]): r for r in working.relays}
+    rename = {r.id: where[(r.x, r.y)] for r in working.configuration().relays}
+    assert report.links
+    for link in report.links:
+        u, v = rename.get(link.u, link.u), rename.get(link.v, link.v)
+        raw = working.raw_capacity(u, v)
+        assert float(instance.profile.clip(raw)) == pytest.approx(link.capacity, abs=1e-9)
