@@ -2,8 +2,11 @@
 
 Instances follow the paper's large-scale simulation: applications scattered in a 900 m disc
 around the GS, demands uniform in 100-1000 Mbps, 3-radio relays, and a GS with unlimited radios
-(a second series gives the GS three radios, so that sessions share GS sectors, with demands of
-10-60 Mbps so that three radios can carry them). For each size
+(a second series gives the GS three radios, so that sessions share GS sectors, with demands
+uniform in ``[10, 60] x 40 / apps`` Mbps: 10-60 Mbps at 40 apps, and the same expected total
+demand, 1.4 Gbps, at every size, so that three radios can carry it; with 10-60 Mbps at every
+size the GS itself saturates at 80 apps and the chain methods time their search for the
+highest reachable lambda, not a plan). For each size
 (5, 10, 20, 40, 80 applications) and method, the median wall time over the instances is
 reported, with the median relays; infeasible draws (a method finds no configuration; for the
 chain methods two-step, air-part and maxcap this includes ``TargetNotMetError``, a run that
@@ -128,14 +131,17 @@ def _same(new, old, where: str) -> None:
 
 
 def run(sizes, counts, gs_radios, seed, demand, exhaustive_sizes=()):
-    """Rows of ``HEADER``; two-step runs again with the exhaustive search at those sizes."""
+    """Rows of ``HEADER``; two-step runs again with the exhaustive search at those sizes.
+
+    ``demand(size)`` is the ``(low, high)`` range of the demands (Mbps) at a size.
+    """
     rows = []
     series = str(gs_radios)
     for size in sizes:
         rng = np.random.default_rng(seed + size)
         for k in range(counts[size]):
             document = random_document(
-                rng, f"n{size}-{k}", size, 900.0, gs_radios=gs_radios, demand_mbps=demand
+                rng, f"n{size}-{k}", size, 900.0, gs_radios=gs_radios, demand_mbps=demand(size)
             )
             instance = instance_from_document(document)
             note = ""
@@ -154,6 +160,12 @@ def run(sizes, counts, gs_radios, seed, demand, exhaustive_sizes=()):
                     )
             print(f"gs {gs_radios}, {size} apps, instance {k}: done{note}", flush=True)
     return rows
+
+
+def shared_gs_demand(size: int) -> tuple[float, float]:
+    """Demand range (Mbps) of the 3-radio series: 10-60 Mbps at 40 apps, scaled by 40 / size."""
+    scale = 40.0 / size
+    return 10.0 * scale, 60.0 * scale
 
 
 def _sectors(instance, out):
@@ -280,8 +292,9 @@ def report(rows, args, counts, exhaustive_sizes, elapsed) -> str:
         f"- run: instances per size and series {per_size} (seed {args.seed}); the exhaustive"
         f" GS yaw search ran at {where}; total wall time {elapsed / 60:.1f} min",
         "- instances: applications scattered in a 900 m disc, 3-radio relays; series `unlimited`"
-        " (the paper's GS, 100-1000 Mbps) and `3` (a GS with three radios, 10-60 Mbps so that"
-        " its sectors can carry every session)",
+        " (the paper's GS, 100-1000 Mbps) and `3` (a GS with three radios, demands uniform in"
+        " [10, 60] x 40 / apps Mbps: 10-60 Mbps at 40 apps and the same expected total demand,"
+        " 1.4 Gbps, at every size, so that its sectors can carry every session)",
         "- time: wall time of the method alone (the verifier run afterwards is not counted);"
         " median over the instances where the method found a configuration",
         "- infeasible: the method returned no configuration at the target; for the chain"
@@ -373,9 +386,10 @@ def main() -> int:
         counts[args.sizes[-1]] = args.largest_instances
     exhaustive_sizes = [s for s in args.sizes if s <= args.exhaustive_up_to]
     begin = time.perf_counter()
-    rows = run(args.sizes, counts, "unlimited", args.seed, (100.0, 1000.0))
-    # three GS radios must carry every session: lighter demands keep the sectors feasible
-    rows += run(args.sizes, counts, 3, args.seed, (10.0, 60.0), exhaustive_sizes)
+    rows = run(args.sizes, counts, "unlimited", args.seed, lambda size: (100.0, 1000.0))
+    # three GS radios must carry every session: the total demand stays that of 40 apps at
+    # 10-60 Mbps, so that the GS is not saturated at any size
+    rows += run(args.sizes, counts, 3, args.seed, shared_gs_demand, exhaustive_sizes)
     elapsed = time.perf_counter() - begin
     args.out.mkdir(parents=True, exist_ok=True)
     text = report(rows, args, counts, exhaustive_sizes, elapsed)
