@@ -82,30 +82,33 @@ class PartitionBounds:
         self.bound = total
         self.member_sets = len(cache)
 
-    def at_yaw(self, index: int, yaw: float) -> float:
-        """The tighter bound at one yaw: each radio at its own boresight and bend sides."""
+    def at_yaw(self, index: int, yaw: float) -> dict[int, float]:
+        """The tighter bound at one yaw per GS radio: at its own boresight and bend sides.
+
+        Stops at the first radio whose sector cannot be served (its bound is ``inf``).
+        """
         delta = half_turn(self.instance.relay_radios)
         offsets = self.instance.ground_station.offsets_array
-        total = 0.0
+        parts: dict[int, float] = {}
         for m, offset in enumerate(offsets):
             row = self.radio[index]
             apps = [a for a, r in zip(self.instance.applications, row, strict=True) if r == m]
             boresight = yaw + float(offset)
             planner = SectorPlanner(self.instance, apps, boresight, self.target, delta)
             sides = [planner.side(a) for a in apps]
-            total += sector_relay_bound(
+            parts[m] = sector_relay_bound(
                 self.instance, apps, self.target, (boresight, boresight), sides
             )
-            if math.isinf(total):
+            if math.isinf(parts[m]):
                 break
-        return total
+        return parts
 
 
 def cached_search(
     instance: Instance,
     yaws: list[float],
     target: float,
-    evaluate: Callable[[float, int | None], YawOutcome | None],
+    evaluate: Callable[[float, int | None, dict[int, float]], YawOutcome | None],
     clock: RunClock,
     first: bool = False,
 ) -> tuple[YawOutcome | None, SearchStats]:
@@ -120,8 +123,9 @@ def cached_search(
     target
         The satisfaction every session must reach.
     evaluate
-        Plans, realizes and verifies one yaw, given the best relay count so far (a yaw whose
-        plan needs more may be given up); ``None`` when it yields no configuration.
+        Plans, realizes and verifies one yaw, given the best relay count so far and the
+        yaw's lower bound per GS radio (a yaw whose plan needs more relays than the best may
+        be given up as soon as that is certain); ``None`` when it yields no configuration.
     clock
         Time limit and progress: at the limit the best outcome so far is kept.
     first
@@ -140,6 +144,7 @@ def cached_search(
     queue = [(float(bounds.bound[j]), yaws[j], j, False) for j in range(len(yaws))]
     heapq.heapify(queue)
     best: YawOutcome | None = None
+    parts: dict[int, dict[int, float]] = {}
     while queue:
         bound, yaw, j, exact = heapq.heappop(queue)
         if math.isinf(bound) or (best is not None and bound > best.key[0]):
@@ -150,9 +155,10 @@ def cached_search(
             found = "none yet" if best is None else f"{best.key[0]} relays"
             clock.report(f"radial: GS yaws, {stats.planned} planned, best {found}")
         if not exact:
-            heapq.heappush(queue, (bounds.at_yaw(j, yaw), yaw, j, True))
+            parts[j] = bounds.at_yaw(j, yaw)
+            heapq.heappush(queue, (sum(parts[j].values()), yaw, j, True))
             continue
-        outcome = evaluate(yaw, None if best is None else best.key[0])
+        outcome = evaluate(yaw, None if best is None else best.key[0], parts[j])
         stats.planned += 1
         if outcome is not None and (best is None or outcome.key < best.key):
             best = outcome

@@ -131,9 +131,20 @@ def sectors_at(instance: Instance, yaw: float) -> dict[str, int]:
 
 
 def plan_at(
-    instance: Instance, yaw: float, target: float, memo: bool = True
+    instance: Instance,
+    yaw: float,
+    target: float,
+    memo: bool = True,
+    budget: int | None = None,
+    floors: dict[int, float] | None = None,
 ) -> tuple[dict, dict] | None:
-    """Chain plans of all sessions at one GS yaw, or ``None`` when a sector cannot be served."""
+    """Chain plans of all sessions at one GS yaw, or ``None`` when a sector cannot be served.
+
+    With a ``budget`` of relays and ``floors``, a lower bound on each GS radio's relays,
+    planning also stops with ``None`` as soon as the sectors planned so far and the floors of
+    the others need more than the budget (the whole plan would, so a caller that gives up
+    plans beyond its budget loses nothing).
+    """
     delta = half_turn(instance.relay_radios)
     sector = sectors_at(instance, yaw)
     layout = instance.ground_station
@@ -141,6 +152,8 @@ def plan_at(
     groups: dict[int, list[Application]] = {}
     for app in instance.applications:
         groups.setdefault(sector[app.id], []).append(app)
+    ahead = 0.0 if floors is None else sum(floors.get(r, 0.0) for r in groups)
+    planned = 0
     for radio, apps in sorted(groups.items()):
         if radio < 0:
             for app in apps:  # unlimited GS: every chain on its own aligned radio
@@ -154,6 +167,11 @@ def plan_at(
         if found is None:
             return None
         plans.update({a.id: p for a, p in zip(apps, found, strict=True)})
+        if budget is not None:
+            planned += sum(p.relays for p in found)
+            ahead -= 0.0 if floors is None else floors.get(radio, 0.0)
+            if planned + ahead > budget:
+                return None
     return plans, sector
 
 
@@ -313,8 +331,11 @@ def radial_step(
         best, evaluated = exhaustive_search(instance, yaws, target, clock)
     else:
 
-        def evaluate(yaw: float, best_count: int | None) -> YawOutcome | None:
-            return evaluate_yaw(instance, yaw, target, best_count)
+        def evaluate(yaw: float, best_count: int | None, floors: dict[int, float]):
+            def planner(instance: Instance, yaw: float, target: float):
+                return plan_at(instance, yaw, target, budget=best_count, floors=floors)
+
+            return evaluate_yaw(instance, yaw, target, best_count, planner)
 
         best, stats = cached_search(instance, yaws, target, evaluate, clock, first)
         evaluated = stats.planned

@@ -65,3 +65,31 @@ def test_an_unknown_search_is_refused():
     document = random_document(np.random.default_rng(1), "one", 1, 100.0, gs_radios=2)
     with pytest.raises(ValueError, match="cached, exhaustive"):
         radial_step(instance_from_document(document), search="fast")
+
+
+def test_a_plan_over_budget_is_given_up_and_one_within_is_unchanged():
+    """plan_at's early stop only gives up plans the caller would have dropped.
+
+    With each GS radio's bound at the yaw as floors, a budget one relay short of the full plan
+    gives ``None``, and a budget equal to it gives exactly the plan planned without a budget.
+    """
+    from skyhaul_opt.heuristics.gs_yaw_search import PartitionBounds
+    from skyhaul_opt.heuristics.radial import plan_at, yaw_candidates
+
+    checked = 0
+    for instance in _finite_gs_instances(12, seed=5):
+        yaws = np.asarray(yaw_candidates(instance, 5.0), dtype=float)
+        bounds = PartitionBounds(instance, yaws, 1.0)
+        for j in range(0, len(yaws), max(1, len(yaws) // 4)):
+            full = plan_at(instance, float(yaws[j]), 1.0)
+            if full is None:
+                continue
+            floors = bounds.at_yaw(j, float(yaws[j]))
+            count = sum(p.relays for p in full[0].values())
+            assert sum(floors.values()) <= count  # the floors are lower bounds
+            short = plan_at(instance, float(yaws[j]), 1.0, budget=count - 1, floors=floors)
+            assert short is None
+            within = plan_at(instance, float(yaws[j]), 1.0, budget=count, floors=floors)
+            assert within == full
+            checked += 1
+    assert checked >= 10  # the check is not vacuous
