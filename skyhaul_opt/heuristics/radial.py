@@ -152,26 +152,35 @@ def plan_at(
     groups: dict[int, list[Application]] = {}
     for app in instance.applications:
         groups.setdefault(sector[app.id], []).append(app)
-    ahead = 0.0 if floors is None else sum(floors.get(r, 0.0) for r in groups)
+    floors = floors or {}
+    ahead = sum(floors.get(r, 0.0) for r in groups)
     planned = 0
-    for radio, apps in sorted(groups.items()):
-        if radio < 0:
-            for app in apps:  # unlimited GS: every chain on its own aligned radio
+    found: dict[int, list[ChainPlan]] = {}
+    # the sectors are planned independently: with a budget, the most loaded (by its floor)
+    # first, so that a plan over budget is given up soonest; the plans keep radio order
+    order = sorted(groups, key=lambda r: (-floors.get(r, 0.0), r) if budget is not None else r)
+    for radio in order:
+        apps = groups[radio]
+        if radio < 0:  # unlimited GS: every chain on its own aligned radio
+            found[radio] = []
+            for app in apps:
                 single = SectorPlanner(instance, [app], None, target, delta).plan()
                 if single is None:
                     return None
-                plans[app.id] = single[0]
+                found[radio].append(single[0])
             continue
         boresight = yaw + float(layout.offsets_array[radio])
-        found = SectorPlanner(instance, apps, boresight, target, delta, memo).plan()
-        if found is None:
+        chains = SectorPlanner(instance, apps, boresight, target, delta, memo).plan()
+        if chains is None:
             return None
-        plans.update({a.id: p for a, p in zip(apps, found, strict=True)})
+        found[radio] = chains
         if budget is not None:
-            planned += sum(p.relays for p in found)
-            ahead -= 0.0 if floors is None else floors.get(radio, 0.0)
+            planned += sum(p.relays for p in chains)
+            ahead -= floors.get(radio, 0.0)
             if planned + ahead > budget:
                 return None
+    for radio in sorted(groups):
+        plans.update({a.id: p for a, p in zip(groups[radio], found[radio], strict=True)})
     return plans, sector
 
 
