@@ -24,11 +24,10 @@ from pathlib import Path
 
 from skyhaul_opt.benchmarking.run_folder import read_results, recorded_context
 from skyhaul_opt.benchmarking.sim import FIELDS, METHODS
+from skyhaul_opt.benchmarking.sim_claims import ClaimFigure, paper_claims
 from skyhaul_opt.benchmarking.sim_figures import (
     OPTIONAL_FIELDS,
-    ClaimFigure,
     method_outcomes,
-    paper_claims,
     reachability,
 )
 from skyhaul_opt.benchmarking.sim_report import paradise_readings

@@ -11,10 +11,10 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from skyhaul_opt.benchmarking.sim import METHODS
+from skyhaul_opt.benchmarking.sim_claims import paper_claims
 from skyhaul_opt.benchmarking.sim_figures import (
     VERIFIED,
     method_outcomes,
-    paper_claims,
     percent,
     reachability,
     rows_of,

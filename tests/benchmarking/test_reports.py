@@ -497,7 +497,7 @@ def test_a_re_rendered_report_says_so_under_the_original_provenance():
 
 def test_the_claims_name_the_instances_they_are_taken_over():
     """paper_claims: every claim at every size, each with its n and what n counts."""
-    from skyhaul_opt.benchmarking.sim_figures import paper_claims
+    from skyhaul_opt.benchmarking.sim_claims import paper_claims
 
     figures = paper_claims(sim_rows())
     assert len(figures) == 7 * 2  # 7 claims (2 pairings per reduction), 2 sizes

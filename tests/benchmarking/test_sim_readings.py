@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 
 from skyhaul_opt.benchmarking import sim
-from skyhaul_opt.benchmarking.sim_figures import paper_claims
+from skyhaul_opt.benchmarking.sim_claims import paper_claims
 from skyhaul_opt.benchmarking.sim_readings import gs_reading, load_readings, readings_markdown
 from skyhaul_opt.instance import instance_from_document
 from skyhaul_opt.suites.paradise import make_zones, paradise_document, parse_gs_radios
