@@ -7,19 +7,15 @@ from pathlib import Path
 
 import pytest
 
-from skyhaul_opt.suites import write_suite
-from skyhaul_opt.suites.paradise import make_zones, paradise_document
+from skyhaul_opt.suites.paradise import make_zones
 
-from .test_bench_commands import assert_one_line_error, in_process
+from .test_bench_commands import assert_one_line_error, in_process, tiny_suite
 
 
 @pytest.fixture(scope="module")
 def suite(tmp_path_factory) -> Path:
     """Three 5-application paradise instances of zones 1-3 (a fraction of a second each)."""
-    zones = make_zones(1)
-    folder = tmp_path_factory.mktemp("suite")
-    write_suite("tiny", [paradise_document(1, zones, k, 0, 5) for k in range(3)], folder, 1)
-    return folder
+    return tiny_suite(tmp_path_factory.mktemp("suite"), make_zones(1), 3)
 
 
 def _instances(out: Path) -> list[str]:

@@ -16,7 +16,7 @@ from skyhaul_opt.suites import write_suite
 from skyhaul_opt.suites.paradise import make_zones, paradise_document
 from skyhaul_opt.suites.small import small_document
 
-from .test_bench_commands import assert_one_line_error, in_process, snapshot
+from .test_bench_commands import assert_one_line_error, in_process, snapshot, tiny_suite
 
 RESULTS = ("sim.csv", "sim_times.csv", "sim_run.json")
 
@@ -24,10 +24,7 @@ RESULTS = ("sim.csv", "sim_times.csv", "sim_run.json")
 @pytest.fixture(scope="module")
 def suite(tmp_path_factory) -> Path:
     """Two 5-application paradise instances (a fraction of a second of sim)."""
-    zones = make_zones(1)
-    folder = tmp_path_factory.mktemp("suite")
-    write_suite("tiny", [paradise_document(1, zones, k, 0, 5) for k in range(2)], folder, 1)
-    return folder
+    return tiny_suite(tmp_path_factory.mktemp("suite"), make_zones(1), 2)
 
 
 @pytest.fixture
