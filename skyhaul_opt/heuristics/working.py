@@ -126,40 +126,36 @@ class Working:
                 delta = self.position[around[0]] - self.position[app.id]
                 self.yaw[app.id] = math.atan2(delta[1], delta[0])
 
+    def end_angle(self, node: str, toward: str) -> float:
+        """Off-boresight angle (radians) at ``node``'s end of its link to ``toward``.
+
+        From ``node``'s stored yaw by the serving-radio rule; 0 for an unlimited layout (a
+        radio aimed exactly) and for an application (re-aimed at its neighbour).
+        """
+        layout = self.layout(node)
+        if layout.unlimited or node in self.instance.application_index:
+            return 0.0
+        delta = self.position[toward] - self.position[node]
+        _, alpha = serving_radio(
+            math.atan2(delta[1], delta[0]), self.yaw[node], layout.offsets_array
+        )
+        return float(alpha)
+
     def far_angles(self, node: str, around: list[str], optimistic: bool = False) -> np.ndarray:
         """Off-boresight angle at each neighbour's end of its link to ``node``."""
         if optimistic:
             return np.zeros(len(around))
-        out = []
-        for other in around:
-            layout = self.layout(other)
-            if layout.unlimited or other in self.instance.application_index:
-                out.append(0.0)  # applications are re-aimed at their neighbour
-                continue
-            delta = self.position[node] - self.position[other]
-            _, alpha = serving_radio(
-                math.atan2(delta[1], delta[0]), self.yaw[other], layout.offsets_array
-            )
-            out.append(float(alpha))
-        return np.array(out)
+        return np.array([self.end_angle(other, node) for other in around])
 
     def raw_capacity(self, u: str, v: str) -> float:
         """The capacity model's raw value (before threshold and cap) of the link ``u``-``v``.
 
-        Both ends' off-boresight angles follow from their stored yaws by the serving-radio
-        rule; an unlimited layout aims a radio exactly, and an application aims at ``v``.
+        Both ends' angles are :meth:`end_angle`'s, so the link is priced as the verifier does.
         """
         delta = self.position[v] - self.position[u]
-        angles = []
-        for node, (dx, dy) in ((u, delta), (v, -delta)):
-            layout = self.layout(node)
-            if layout.unlimited or node in self.instance.application_index:
-                angles.append(0.0)
-                continue
-            _, alpha = serving_radio(math.atan2(dy, dx), self.yaw[node], layout.offsets_array)
-            angles.append(math.degrees(float(alpha)))
+        angles = (math.degrees(self.end_angle(u, v)), math.degrees(self.end_angle(v, u)))
         dist = math.hypot(delta[0], delta[1])
-        return float(self.instance.profile.raw(dist, angles[0], angles[1]))
+        return float(self.instance.profile.raw(dist, *angles))
 
     def orient(self, node: str, optimistic: bool = False) -> Orientation | None:
         """Solve_Orient at one relay or the GS (its new yaw is stored); None for others."""
