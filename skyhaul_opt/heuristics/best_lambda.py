@@ -28,6 +28,7 @@ def highest_reachable(
     high: float,
     clock: RunClock,
     tolerance: float = LAMBDA_TOLERANCE,
+    label: str = "highest lambda",
 ) -> tuple[float, T] | None:
     """The highest level in ``(0, high)`` at which ``found_at`` finds something, and that.
 
@@ -41,6 +42,8 @@ def highest_reachable(
         At its limit the bisection stops with the best level found so far.
     tolerance
         Width of the final bracket.
+    label
+        What the progress lines call the search.
 
     Returns
     -------
@@ -54,7 +57,7 @@ def highest_reachable(
             break
         middle = 0.5 * (low + high)
         if clock.due():
-            clock.report(f"highest lambda in [{low:.3f}, {high:.3f}]")
+            clock.report(f"{label} in [{low:.3f}, {high:.3f}]")
         found = found_at(middle)
         if found is None:
             high = middle

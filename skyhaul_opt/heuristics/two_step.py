@@ -87,29 +87,26 @@ def _with_budget(
     instance: Instance, budget: int, run: Callable, clock: RunClock
 ) -> tuple[Configuration, dict]:
     """The highest target lambda whose configuration uses at most ``budget`` relays."""
-    best = None
-    low, high = 0.0, 1.0
     found = run(1.0)
     if found is not None and found[0].relay_count <= budget:
         return found[0], {**found[1], "budget_lambda": 1.0}
-    while high - low > BUDGET_TOLERANCE and not (best is not None and clock.expired()):
-        if clock.due():
-            clock.report(f"budget: lambda in [{low:.3f}, {high:.3f}]")
-        middle = 0.5 * (low + high)
-        found = run(middle)
-        if found is not None and found[0].relay_count <= budget:
-            low, best = middle, (found[0], {**found[1], "budget_lambda": middle})
-        else:
-            high = middle
+
+    def within_budget(level: float):
+        found = run(level)
+        return found if found is not None and found[0].relay_count <= budget else None
+
+    best = highest_reachable(within_budget, 1.0, clock, BUDGET_TOLERANCE, "budget: lambda")
     if best is None:
         within = " within the time limit" if clock.stopped else ""
         raise NoSolutionError(
             f"{instance.source}: no configuration with at most {budget} relays carries"
             f" traffic{within}"
         )
+    level, (configuration, statistics) = best
+    statistics = {**statistics, "budget_lambda": level}
     if clock.stopped:
-        best[1]["stopped"] = STOPPED
-    return best
+        statistics["stopped"] = STOPPED
+    return configuration, statistics
 
 
 def solve_two_step(
