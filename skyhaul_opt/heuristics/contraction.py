@@ -72,8 +72,10 @@ class Contractor:
         sector_of_app: dict[str, int],
         refine: bool = True,
         clock: RunClock | None = None,
+        any_pair: bool = False,
     ) -> None:
         self.working = working
+        self.any_pair = any_pair  # also pairs that carry the same sessions (beyond the paper)
         self.instance = working.instance
         self.target = target
         self.sector_of_app = sector_of_app
@@ -103,7 +105,9 @@ class Contractor:
         pairs = []
         for i, j in itertools.combinations(sorted(relays), 2):
             key = frozenset((i, j))
-            if key in self.failed or w.sessions_through(i) == w.sessions_through(j):
+            if key in self.failed:
+                continue
+            if not self.any_pair and w.sessions_through(i) == w.sessions_through(j):
                 continue
             gap = float(np.hypot(*(w.position[i] - w.position[j])))
             pairs.append((gap, i, j))
@@ -120,7 +124,7 @@ class Contractor:
             self.stats.pairs_tried += 1
             if (i, j) in empty or (j, i) in empty:
                 self.stats.screened += 1
-            elif self._try(i, j):
+            elif self.try_pair(i, j):
                 self.stats.contractions += 1
                 return True
             self.failed.add(frozenset((i, j)))
@@ -228,7 +232,8 @@ class Contractor:
         )
         return np.all(gaps >= self.instance.flight.safety_distance, axis=1)
 
-    def _try(self, i: str, j: str) -> bool:
+    def try_pair(self, i: str, j: str) -> bool:
+        """Try to replace relays ``i`` and ``j`` by one; on success :attr:`working` has it."""
         found = self._candidates(i, j)
         if found is None:
             return False
@@ -275,10 +280,7 @@ class Contractor:
 
     def _trial(self, i: str, j: str, point: np.ndarray) -> tuple[Working, str]:
         trial = self.working.copy()
-        new = trial.new_relay_id()
-        trial.position[new] = np.asarray(point, dtype=float)
-        trial.yaw[new] = 0.0
-        trial.relays.append(new)
+        new = trial.add_relay(point)
         trial.replace({i, j}, new)
         return trial, new
 

@@ -100,8 +100,27 @@ class Working:
                 return rid
 
     # --- edits -----------------------------------------------------------------------
+    def add_relay(self, point: np.ndarray, yaw: float = 0.0) -> str:
+        """A new relay at ``point`` (on no route yet); returns its id."""
+        rid = self.new_relay_id()
+        self.position[rid] = np.asarray(point, dtype=float)
+        self.yaw[rid] = yaw
+        self.relays.append(rid)
+        return rid
+
+    def set_routes(self, routes: dict[str, list[str]]) -> None:
+        """Give the listed sessions new paths; relays no route uses any more are dropped."""
+        self.routes.update({sid: list(path) for sid, path in routes.items()})
+        self._adjacency = self._through = None
+        used = {n for path in self.routes.values() for n in path}
+        for node in list(self.relays):
+            if node not in used:
+                self.relays.remove(node)
+                del self.position[node], self.yaw[node]
+
     def replace(self, old: set[str], new: str) -> None:
         """Route every session through ``new`` instead of any node of ``old``; cut loops."""
+        routes = {}
         for sid, path in self.routes.items():
             path = [new if n in old else n for n in path]
             simple: list[str] = []
@@ -110,13 +129,8 @@ class Working:
                     simple = simple[: simple.index(node) + 1]
                 else:
                     simple.append(node)
-            self.routes[sid] = simple
-        self._adjacency = self._through = None
-        used = {n for path in self.routes.values() for n in path}
-        for node in list(self.relays):
-            if node not in used:
-                self.relays.remove(node)
-                del self.position[node], self.yaw[node]
+            routes[sid] = simple
+        self.set_routes(routes)
 
     def aim_applications(self) -> None:
         """Every application aims at its neighbour."""
