@@ -160,6 +160,14 @@ def _steiner_mst(
     return solve_steiner_mst(instance, **options)
 
 
+def _lns(
+    instance: Instance, target_lambda: float, limits: WorkLimits = DEFAULT_LIMITS, **options
+) -> SolverOutput:
+    from skyhaul_opt.heuristics.lns.search import solve_lns
+
+    return solve_lns(instance, target_lambda, limits=limits, **options)
+
+
 def _milp(
     instance: Instance, target_lambda: float, limits: WorkLimits = DEFAULT_LIMITS, **options
 ) -> SolverOutput:
@@ -213,6 +221,14 @@ METHODS: dict[str, Method] = {
             "one chain per session sized in isolation for full satisfaction (baseline)",
             _maxcap,
             check=needs_two_radio_relays("maxcap"),
+            bounded=True,
+        ),
+        Method(
+            "lns",
+            "beyond the paper: two-step and air-part improved by verified moves (hops sized"
+            " to their radios, relay removal, merges); 20 s limit by default",
+            _lns,
+            check=needs_two_radio_relays("lns"),
             bounded=True,
         ),
         Method(

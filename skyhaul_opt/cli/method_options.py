@@ -223,6 +223,7 @@ HEURISTIC_OPTIONS = {
         "air-part": {"budget", "yaw_step"},
         "maxcap": {"yaw_step"},
         "steiner-mst": {"max_hop"},
+        "lns": set(),
     }.items()
 }
 DEFAULTS = {
@@ -331,6 +332,8 @@ def method_options(args: argparse.Namespace, auto_seeds) -> dict[str, Any]:
     if "time_limit" in HEURISTIC_OPTIONS[args.method]:
         options["time_limit"] = args.time_limit
         options["progress"] = None if args.quiet else _progress
+    if args.method == "lns" and args.time_limit is None:
+        del options["time_limit"]  # its own default limit, not "no limit"
     if args.method in ("two-step", "air-part"):
         options.update(budget=args.budget, yaw_step_deg=args.yaw_step)
     if args.method == "two-step":
