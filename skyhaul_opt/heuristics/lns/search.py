@@ -1,7 +1,8 @@
 """``lns``: two-step's configuration, improved by verified moves until none helps (anytime).
 
-From two-step's configuration (and from Air-Part's, keeping the better result), rounds of
-moves run until a round changes nothing or the time limit passes:
+From two-step's configuration (and then from Air-Part's, keeping the better result; both come
+from one radial step), rounds of moves run until a round changes nothing or the time limit
+passes:
 
 1. re-chain every application behind its last shared node with hops sized to its radios
    (:func:`.moves.rechain`);
@@ -31,12 +32,15 @@ from skyhaul_opt.errors import TargetNotMetError
 from skyhaul_opt.heuristics.clock import STOPPED, RunClock
 from skyhaul_opt.heuristics.contraction import Contractor
 from skyhaul_opt.heuristics.lns.moves import rechain, remove_relay
+from skyhaul_opt.heuristics.two_step import radial_then_angular, solve_two_step
 from skyhaul_opt.heuristics.working import Working
+from skyhaul_opt.heuristics.zigzag import half_turn
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.verifier import verify
-from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits
+from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits, check_chain_method
 
-#: Default time limit of the whole run (seconds), seeds included.
+#: Default time limit of the run (seconds): the search stops here, after the seeds (which run to
+#: the end, as two-step's own limit is soft until its first configuration is verified).
 DEFAULT_TIME_LIMIT_S = 20.0
 
 
@@ -170,26 +174,29 @@ def improve(
     return working.configuration(), search.stats
 
 
-def _seeds(instance, target, clock, limits, budget_share):
-    """Two-step's and Air-Part's configurations at the target (those that reach it)."""
-    from skyhaul_opt.heuristics.two_step import solve_two_step
+def _seeds(
+    instance: Instance,
+    target: float,
+    progress: Callable[[str], None] | None,
+    limits: WorkLimits,
+) -> tuple[dict[str, Configuration], float, TargetNotMetError | None]:
+    """Two-step's and Air-Part's configurations, the level they reach and two-step's error.
 
-    seeds, error = {}, None
-    for name, contract in (("two-step", True), ("air-part", False)):
-        left = None if clock.deadline is None else max(budget_share * _left(clock), 0.0)
-        try:
-            output = solve_two_step(
-                instance, target, contract=contract, time_limit=left, limits=limits
-            )
-        except TargetNotMetError as exc:
-            error = error or exc
-            continue
-        seeds[name] = output
-    return seeds, error
-
-
-def _left(clock: RunClock) -> float:
-    return clock.time_limit - clock.elapsed()
+    Both come from one radial step and are exactly what the two methods return (run to the
+    end, as their own time limit is soft until a first configuration is verified). Below the
+    target, two-step's search for the highest level it reaches gives the one seed.
+    """
+    check_chain_method(instance, "lns", target, 1.0, half_turn(instance.relay_radios), limits)
+    found = radial_then_angular(instance, target, clock=RunClock(None, progress))
+    if found is not None:
+        air_part, two_step, _ = found
+        return {"two-step": two_step, "air-part": air_part}, target, None
+    try:
+        output = solve_two_step(instance, target, progress=progress, limits=limits)
+    except TargetNotMetError as error:
+        level = float(error.output.statistics.get("reached_target", 0.0))
+        return {"two-step": error.output.configuration}, level, error
+    return {"two-step": output.configuration}, target, None
 
 
 def solve_lns(
@@ -208,8 +215,9 @@ def solve_lns(
     target_lambda
         The satisfaction every session must reach.
     time_limit
-        Seconds for the whole run (seeds included); at the limit the best verified
-        configuration is returned. ``None``: until no move helps.
+        Seconds from the start; at the limit the search returns the best verified
+        configuration so far. Two-step's and Air-Part's seeds are computed to the end first
+        (so lns never returns more relays than two-step). ``None``: until no move helps.
     progress
         Called with a short line every few seconds (``None``: silent).
     limits
@@ -230,17 +238,12 @@ def solve_lns(
     """
     clock = RunClock(time_limit, progress)
     parameters = {"time_limit": time_limit}
-    seeds, error = _seeds(instance, target_lambda, clock, limits, 0.5)
-    level = target_lambda
-    if not seeds:
-        output = error.output
-        level = float(output.statistics.get("reached_target", 0.0))
-        seeds = {"two-step": output}
+    seeds, level, error = _seeds(instance, target_lambda, progress, limits)
     best = None
     statistics: dict = {}
-    for name, output in seeds.items():
-        statistics[f"{name.replace('-', '_')}_relays"] = output.configuration.relay_count
-        configuration, stats = improve(instance, output.configuration, level, clock)
+    for name, seed in seeds.items():
+        statistics[f"{name.replace('-', '_')}_relays"] = seed.relay_count
+        configuration, stats = improve(instance, seed, level, clock)
         if best is None or configuration.relay_count < best[0].relay_count:
             best = (configuration, name, stats)
     configuration, seed, stats = best
@@ -256,7 +259,7 @@ def solve_lns(
     if clock.stopped:
         statistics["stopped"] = STOPPED
     output = SolverOutput(configuration, parameters, statistics)
-    if level < target_lambda:
+    if error is not None:
         statistics.update(target_met=False, reached_target=level)
-        raise TargetNotMetError(str(error), output)
+        raise TargetNotMetError(str(error).replace("two-step:", "lns (two-step seed):"), output)
     return output
