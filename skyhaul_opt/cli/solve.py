@@ -12,6 +12,7 @@ from skyhaul_opt.cli.method_options import (
     add_work_limit_arguments,
     method_options,
 )
+from skyhaul_opt.cli.pareto import add_pareto_argument, pareto_targets, run_pareto
 from skyhaul_opt.configuration.files import write_solution
 from skyhaul_opt.errors import SkyhaulError, TargetNotMetError
 from skyhaul_opt.instance import read_instance
@@ -50,6 +51,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     add_method_arguments(parser)
     add_work_limit_arguments(parser)
+    add_pareto_argument(parser)
     parser.set_defaults(run=run)
 
 
@@ -129,6 +131,8 @@ def _milp_lines(statistics: dict) -> list[str]:
 def run(args: argparse.Namespace) -> int:
     """Solve, print the summary, write the solution."""
     # refuse an output that cannot be written before any work (it is checked again at write)
+    if args.pareto is not None:
+        pareto_targets(args)
     if args.output is not None:
         check_output_target(args.output, "--output", allow_stdout=True)
     if args.write_model:
@@ -137,6 +141,8 @@ def run(args: argparse.Namespace) -> int:
     instance = read_instance(args.instance)
     target = 1.0 if args.target_lambda is None else args.target_lambda
     options = method_options(args, lambda: _auto_seeds(instance, target, args))
+    if args.pareto is not None:
+        return run_pareto(args, instance, options)
     try:
         solution, report = solve(
             instance, args.method, target_lambda=args.target_lambda, options=options

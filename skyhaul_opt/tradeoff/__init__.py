@@ -1,0 +1,1 @@
+"""Trade-offs between fleet size and service: the relays-vs-lambda curve (``--pareto``)."""

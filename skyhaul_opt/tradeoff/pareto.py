@@ -1,0 +1,217 @@
+"""The relays-vs-lambda trade-off: the best verified ``lambda`` a method finds per relay count.
+
+For a method that minimizes relays at a target (two-step, air-part, maxcap, lns), the curve runs
+from 0 relays up to the count its own solve at ``lambda = 1`` needs (``N``). The point at ``N``
+is that solve; below it, each relay budget ``b`` takes the highest target at which the method's
+configuration has at most ``b`` relays: the method's own budget mode where it has one (two-step,
+air-part), otherwise a bisection on the target (:func:`~skyhaul_opt.heuristics.best_lambda.
+highest_reachable`; runs at the same target are shared between budgets). At ``b = 0`` MinDrone
+(the best GS yaw without relays, exact for that count) competes too. With ``milp`` each budget is
+the MILP's own fixed-budget variant (maximize ``lambda``); a point whose status is optimal is the
+proven best on the MILP's grid.
+
+Every configuration is verified (:func:`skyhaul_opt.solve.solve`), and the curve records the
+verifier's ``lambda``. A configuration with fewer relays also fits a larger budget, so each point
+is the best of its own run and the points below it: the curve is monotone by construction, and a
+point carried from a smaller budget says so. The knee is the point farthest above the chord from
+the first point to the last (axes scaled to ``[0, 1]``): past it, each relay buys less.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from skyhaul_opt.configuration.model import Configuration
+from skyhaul_opt.errors import InputError, NoSolutionError, SkyhaulError, TargetNotMetError
+from skyhaul_opt.heuristics.best_lambda import highest_reachable
+from skyhaul_opt.heuristics.clock import RunClock
+from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.solve import solve
+
+#: Width of the final bracket of the bisection on the target.
+PARETO_TOLERANCE = 1e-2
+#: Methods the curve takes: they minimize relays at a target, or (milp) have a budget variant.
+PARETO_METHODS = ("two-step", "air-part", "maxcap", "lns", "milp")
+
+
+@dataclass(frozen=True)
+class ParetoPoint:
+    """The best configuration found with at most ``budget`` relays."""
+
+    budget: int
+    relays: int | None  # of the configuration (at most the budget); None: nothing found
+    lam: float  # the verifier's lambda of it (0 when nothing)
+    source: str  # the run that found it, or "carried from N" (a smaller budget's)
+    proven: bool  # the MILP proved it best on its grid
+    configuration: Configuration | None
+
+
+@dataclass(frozen=True)
+class ParetoCurve:
+    """Points for budgets ``0..N`` and the knee's index (``None`` with fewer than 3 points)."""
+
+    method: str
+    points: tuple[ParetoPoint, ...]
+    knee: int | None
+
+    def rows(self) -> list[dict[str, Any]]:
+        """One dict per point, for the CSV."""
+        return [
+            {
+                "budget": p.budget,
+                "relays": p.relays,
+                "lambda": round(p.lam, 6),
+                "source": p.source,
+                "proven_on_grid": p.proven,
+                "knee": k == self.knee,
+            }
+            for k, p in enumerate(self.points)
+        ]
+
+
+def knee_index(lams: list[float]) -> int | None:
+    """Index of the point farthest above the chord from the first to the last point."""
+    if len(lams) < 3 or lams[-1] <= lams[0]:
+        return None
+    last = len(lams) - 1
+    span = lams[-1] - lams[0]
+    above = [(lam - lams[0]) / span - k / last for k, lam in enumerate(lams)]
+    best = max(range(len(lams)), key=lambda k: (above[k], -k))
+    return best if above[best] > 1e-9 else None
+
+
+class _Runs:
+    """The method's runs, each verified; runs at one target are made once."""
+
+    def __init__(self, instance: Instance, method: str, options: dict[str, Any]) -> None:
+        self.instance, self.method, self.options = instance, method, options
+        self.at: dict[float, tuple[Configuration, float] | None] = {}
+
+    def target(self, level: float) -> tuple[Configuration, float] | None:
+        if level not in self.at:
+            try:
+                solution, report = solve(self.instance, self.method, level, self.options)
+                self.at[level] = (solution.configuration, report.lam)
+            except TargetNotMetError:
+                self.at[level] = None
+        return self.at[level]
+
+    def budget(self, budget: int) -> tuple[Configuration, float, bool] | None:
+        """The method's own budget variant (maximize lambda with at most ``budget`` relays)."""
+        options = {**self.options, "budget": budget}
+        try:
+            solution, report = solve(self.instance, self.method, None, options)
+        except (TargetNotMetError, NoSolutionError):
+            return None
+        proven = solution.statistics.get("status") == "optimal"
+        return solution.configuration, report.lam, proven
+
+
+#: Methods with a budget variant of their own (``budget=``: maximize lambda with at most that
+#: many relays); the others are bisected on the target.
+BUDGET_METHODS = ("two-step", "air-part", "milp")
+
+
+def pareto_curve(
+    instance: Instance,
+    method: str,
+    options: dict[str, Any] | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> ParetoCurve:
+    """The best verified ``lambda`` per relay budget, from 0 to what ``lambda = 1`` needs.
+
+    Parameters
+    ----------
+    instance
+        The instance.
+    method
+        One of :data:`PARETO_METHODS`.
+    options
+        The method's options (as for :func:`skyhaul_opt.solve.solve`; e.g. its time limit,
+        which bounds each run).
+    progress
+        Called with one line per point (``None``: silent).
+
+    Returns
+    -------
+    ParetoCurve
+        Points for budgets ``0..N``; the point at ``N`` is the method's own solve at
+        ``lambda = 1`` (or at the highest level it reaches, when it does not reach 1).
+
+    Raises
+    ------
+    NoSolutionError
+        When the method finds no configuration at all.
+    """
+    if method not in PARETO_METHODS:
+        raise InputError("<argument>", "--method", f"--pareto takes {', '.join(PARETO_METHODS)}")
+    options = dict(options or {})
+    runs = _Runs(instance, method, options)
+    top_relays, top = _top(instance, method, options)
+    found: list[tuple[Configuration, float, str, bool] | None] = []
+    for budget in range(top_relays):
+        candidates = []
+        if budget == 0:
+            with contextlib.suppress(SkyhaulError):
+                solution, report = solve(instance, "min-drone", 0.0)
+                candidates.append((solution.configuration, report.lam, "min-drone", False))
+        if method in BUDGET_METHODS:
+            own = runs.budget(budget)
+            if own is not None:
+                candidates.append((own[0], own[1], f"{method} --budget {budget}", own[2]))
+        else:
+            best = highest_reachable(
+                lambda level, b=budget: _within(runs.target(level), b),
+                1.0,
+                RunClock(),
+                PARETO_TOLERANCE,
+            )
+            if best is not None:
+                level, (configuration, lam) = best
+                candidates.append((configuration, lam, f"{method} at lambda {level:.4f}", False))
+        found.append(max(candidates, key=lambda c: c[1]) if candidates else None)
+        if progress is not None:
+            lam = found[-1][1] if found[-1] else 0.0
+            progress(f"pareto: {budget} relays: lambda {lam:.4f} ({budget + 1}/{top_relays + 1})")
+    found.append(top)
+    if progress is not None:
+        progress(f"pareto: {top_relays} relays: lambda {top[1]:.4f} (the method's own solve)")
+    return _monotone(method, found)
+
+
+def _within(found, budget: int):
+    return found if found is not None and found[0].relay_count <= budget else None
+
+
+def _top(instance, method, options):
+    """The method's own solve at lambda 1 (or its best below): relays and the point."""
+    try:
+        solution, report = solve(instance, method, 1.0, options)
+    except TargetNotMetError as error:
+        if getattr(error, "solution", None) is None:
+            raise NoSolutionError(str(error)) from None
+        solution, report = error.solution, error.report
+    proven = solution.statistics.get("status") == "optimal"
+    configuration = solution.configuration
+    return configuration.relay_count, (configuration, report.lam, f"{method} at lambda 1", proven)
+
+
+def _monotone(method: str, found) -> ParetoCurve:
+    points: list[ParetoPoint] = []
+    best = None  # (budget, point data) of the best so far
+    for budget, item in enumerate(found):
+        if item is not None and (best is None or item[1] >= best[1][1] - 1e-12):
+            best = (budget, item)
+            configuration, lam, source, proven = item
+        elif best is not None:
+            configuration, lam, _, _ = best[1]
+            source, proven = f"carried from {best[0]}", False
+        else:
+            points.append(ParetoPoint(budget, None, 0.0, "nothing found", False, None))
+            continue
+        relays = configuration.relay_count
+        points.append(ParetoPoint(budget, relays, lam, source, proven, configuration))
+    return ParetoCurve(method, tuple(points), knee_index([p.lam for p in points]))

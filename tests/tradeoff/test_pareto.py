@@ -1,0 +1,102 @@
+"""The relays-vs-lambda curve: monotone, verified, its top point the method's own solve."""
+
+from __future__ import annotations
+
+import csv
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from skyhaul_opt.errors import InputError
+from skyhaul_opt.instance import read_instance
+from skyhaul_opt.solve import solve
+from skyhaul_opt.tradeoff.pareto import knee_index, pareto_curve
+from skyhaul_opt.verifier import verify
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER = ROOT / "instances" / "paper"
+SKYHAUL = Path(sys.executable).parent / "skyhaul"
+
+
+@pytest.mark.parametrize(("method", "name"), [("lns", "exp1-far"), ("two-step", "exp2")])
+def test_curve_is_monotone_verified_and_ends_at_the_methods_solve(method, name):
+    """More relays never lower the best lambda, and the last point is the method's solve.
+
+    Every point's configuration has at most its budget of relays and verifies at its lambda.
+    """
+    instance = read_instance(PAPER / f"{name}.json")
+    curve = pareto_curve(instance, method)
+    lams = [p.lam for p in curve.points]
+    assert lams == sorted(lams)
+    for point in curve.points:
+        assert point.relays is not None and point.relays <= point.budget
+        report = verify(instance, point.configuration, target=0.0)
+        assert report.lam == pytest.approx(point.lam, abs=1e-9)
+    own, report = solve(instance, method, 1.0)
+    assert curve.points[-1].budget == own.configuration.relay_count
+    assert curve.points[-1].configuration == own.configuration
+    assert curve.points[-1].lam == pytest.approx(report.lam)
+
+
+def test_exp1_far_lns_curve_matches_the_paper_and_the_milp():
+    """exp1-far with lns: 0.11 with no relay, ~0.79 with one, 1 with two; the knee at one.
+
+    No relay is MinDrone's 0.11; the paper's one relay restores ~800 of 900 Mbps; two relays
+    are the MILP's count at lambda 1.
+    """
+    curve = pareto_curve(read_instance(PAPER / "exp1-far.json"), "lns")
+    assert [p.budget for p in curve.points] == [0, 1, 2]
+    assert curve.points[0].lam == pytest.approx(0.1119, abs=1e-3)
+    assert curve.points[1].lam > 0.75
+    assert curve.points[2].lam >= 1 - 1e-6
+    assert curve.knee == 1
+
+
+def test_knee_is_the_point_farthest_above_the_chord():
+    """A sharp rise then a plateau has its knee at the bend; straight lines have none."""
+    assert knee_index([0.1, 0.8, 0.85, 0.9, 1.0]) == 1
+    assert knee_index([0.0, 0.5, 1.0]) is None
+    assert knee_index([0.5, 1.0]) is None
+
+
+def test_methods_without_a_curve_are_refused():
+    """min-drone has no relay count to vary: a one-line input error."""
+    with pytest.raises(InputError, match="--pareto"):
+        pareto_curve(read_instance(PAPER / "exp1-far.json"), "min-drone")
+
+
+def _skyhaul(*args):
+    if not SKYHAUL.exists():
+        pytest.skip("skyhaul console script not installed")
+    return subprocess.run([str(SKYHAUL), *map(str, args)], capture_output=True, text=True)
+
+
+def test_command_writes_the_csv_and_the_plot(tmp_path):
+    """skyhaul solve --pareto writes the CSV (knee marked) and a PNG beside it."""
+    out = tmp_path / "curve.csv"
+    result = _skyhaul("solve", PAPER / "exp1-far.json", "--method", "lns", "--pareto", out)
+    assert result.returncode == 0, result.stderr
+    rows = list(csv.DictReader(out.open()))
+    assert [r["budget"] for r in rows] == ["0", "1", "2"]
+    assert [r["knee"] for r in rows] == ["False", "True", "False"]
+    assert (tmp_path / "curve.png").read_bytes()[:4] == b"\x89PNG"
+    assert "<- knee" in result.stdout
+
+
+@pytest.mark.parametrize(
+    ("extra", "words"),
+    [
+        (["--method", "min-drone"], "takes --method"),
+        (["-o", "s.json"], "does not combine with --output"),
+        (["--budget", "1"], "does not combine with --budget"),
+    ],
+)
+def test_command_refuses_what_does_not_combine(tmp_path, extra, words):
+    """One line naming --pareto, exit 2, nothing written."""
+    out = tmp_path / "curve.csv"
+    result = _skyhaul("solve", PAPER / "exp1-far.json", "--pareto", out, *extra)
+    assert result.returncode == 2
+    assert words in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    assert not out.exists()
