@@ -49,28 +49,6 @@ def _two_step(
     yaw_search: str = "cached",
 ) -> tuple[Configuration, dict] | None:
     """Radial then (unless it already uses at most ``enough`` relays) angular."""
-    found = radial_then_angular(
-        instance, target, yaw_step_deg, contract, refine, enough, clock, yaw_search
-    )
-    return None if found is None else found[1:]
-
-
-def radial_then_angular(
-    instance: Instance,
-    target: float,
-    yaw_step_deg: float = 1.0,
-    contract: bool = True,
-    refine: bool = True,
-    enough: int | None = None,
-    clock: RunClock | None = None,
-    yaw_search: str = "cached",
-) -> tuple[Configuration, Configuration, dict] | None:
-    """Air-Part's configuration, two-step's and two-step's statistics, from one radial step.
-
-    The second is what :func:`solve_two_step` returns at ``target`` when it reaches it (the
-    first, with ``contract=False``, what Air-Part returns); ``None`` when the radial step finds
-    no GS yaw whose chains reach ``target``. Parameters are those of :func:`solve_two_step`.
-    """
     clock = clock or RunClock()
     begin = time.perf_counter()
     radial = radial_step(instance, target, yaw_step_deg, clock, search=yaw_search)
@@ -102,7 +80,7 @@ def radial_then_angular(
         )
     if clock.stopped:
         statistics["stopped"] = STOPPED
-    return radial.configuration, configuration, statistics
+    return configuration, statistics
 
 
 def _with_budget(

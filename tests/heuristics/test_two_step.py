@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,7 +12,7 @@ from skyhaul_opt.errors import NoSolutionError
 from skyhaul_opt.heuristics.contraction_region import contraction_points, disc_vertices
 from skyhaul_opt.heuristics.radial import radial_step
 from skyhaul_opt.heuristics.two_step import solve_two_step
-from skyhaul_opt.instance import instance_from_document, read_instance
+from skyhaul_opt.instance import instance_from_document
 from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier import verify
 
@@ -172,15 +171,3 @@ def test_an_application_the_gs_reaches_directly_gets_no_relay(radios):
     for method in ("two-step", "air-part", "maxcap"):
         solution, report = solve(instance, method, target_lambda=1.0)
         assert report.feasible and solution.configuration.relay_count == 0, method
-
-
-@pytest.mark.parametrize("name", ["exp1-far", "exp2"])
-def test_radial_then_angular_gives_air_part_and_two_step(name):
-    """One radial step gives exactly what air-part and two-step return (lns's two seeds)."""
-    from skyhaul_opt.heuristics.two_step import radial_then_angular
-
-    paper = Path(__file__).resolve().parents[2] / "instances" / "paper"
-    instance = read_instance(paper / f"{name}.json")
-    air_part, two_step, _ = radial_then_angular(instance, 1.0)
-    assert air_part == solve_two_step(instance, 1.0, contract=False).configuration
-    assert two_step == solve_two_step(instance, 1.0).configuration

@@ -1,8 +1,7 @@
 """``lns``: two-step's configuration, improved by verified moves until none helps (anytime).
 
-From two-step's configuration (and then from Air-Part's, keeping the better result; both come
-from one radial step), rounds of moves run until a round changes nothing or the time limit
-passes:
+From two-step's configuration (and then from Air-Part's, keeping the better result), rounds of
+moves run until a round changes nothing or the time limit passes:
 
 1. re-chain every application behind its last shared node with hops sized to its radios
    (:func:`.moves.rechain`);
@@ -32,12 +31,11 @@ from skyhaul_opt.errors import TargetNotMetError
 from skyhaul_opt.heuristics.clock import STOPPED, RunClock
 from skyhaul_opt.heuristics.contraction import Contractor
 from skyhaul_opt.heuristics.lns.moves import rechain, remove_relay
-from skyhaul_opt.heuristics.two_step import radial_then_angular, solve_two_step
+from skyhaul_opt.heuristics.two_step import solve_two_step
 from skyhaul_opt.heuristics.working import Working
-from skyhaul_opt.heuristics.zigzag import half_turn
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.verifier import verify
-from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits, check_chain_method
+from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits
 
 #: Default time limit of the run (seconds): the search stops here, after the seeds (which run to
 #: the end, as two-step's own limit is soft until its first configuration is verified).
@@ -182,21 +180,17 @@ def _seeds(
 ) -> tuple[dict[str, Configuration], float, TargetNotMetError | None]:
     """Two-step's and Air-Part's configurations, the level they reach and two-step's error.
 
-    Both come from one radial step and are exactly what the two methods return (run to the
-    end, as their own time limit is soft until a first configuration is verified). Below the
-    target, two-step's search for the highest level it reaches gives the one seed.
+    Both are the methods' own results, run to the end (their time limit is soft until a first
+    configuration is verified). Below the target, two-step's best configuration at the highest
+    level it reaches is the one seed (Air-Part's radial step fails where two-step's does).
     """
-    check_chain_method(instance, "lns", target, 1.0, half_turn(instance.relay_radios), limits)
-    found = radial_then_angular(instance, target, clock=RunClock(None, progress))
-    if found is not None:
-        air_part, two_step, _ = found
-        return {"two-step": two_step, "air-part": air_part}, target, None
     try:
-        output = solve_two_step(instance, target, progress=progress, limits=limits)
+        two_step = solve_two_step(instance, target, progress=progress, limits=limits)
     except TargetNotMetError as error:
         level = float(error.output.statistics.get("reached_target", 0.0))
         return {"two-step": error.output.configuration}, level, error
-    return {"two-step": output.configuration}, target, None
+    air_part = solve_two_step(instance, target, contract=False, progress=progress, limits=limits)
+    return {"two-step": two_step.configuration, "air-part": air_part.configuration}, target, None
 
 
 def solve_lns(
