@@ -1,7 +1,7 @@
 """``lns``: two-step's configuration, improved by verified moves until none helps (anytime).
 
-From two-step's configuration (and then from Air-Part's, keeping the better result), rounds of
-moves run until a round changes nothing or the time limit passes:
+From two-step's configuration (and then, while time is left, from Air-Part's, keeping the
+better result), rounds of moves run until a round changes nothing or the time limit passes:
 
 1. re-chain every application behind its last shared node with hops sized to its radios
    (:func:`.moves.rechain`);
@@ -39,7 +39,7 @@ from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits
 
 #: Default time limit of the run (seconds): the search stops here, after the seeds (which run to
 #: the end, as two-step's own limit is soft until its first configuration is verified).
-DEFAULT_TIME_LIMIT_S = 20.0
+DEFAULT_TIME_LIMIT_S = 30.0
 
 
 @dataclass
@@ -172,25 +172,22 @@ def improve(
     return working.configuration(), search.stats
 
 
-def _seeds(
+def _two_step_seed(
     instance: Instance,
     target: float,
     progress: Callable[[str], None] | None,
     limits: WorkLimits,
-) -> tuple[dict[str, Configuration], float, TargetNotMetError | None]:
-    """Two-step's and Air-Part's configurations, the level they reach and two-step's error.
+) -> tuple[Configuration, float, TargetNotMetError | None]:
+    """Two-step's configuration (run to the end), the level it reaches, and its error.
 
-    Both are the methods' own results, run to the end (their time limit is soft until a first
-    configuration is verified). Below the target, two-step's best configuration at the highest
-    level it reaches is the one seed (Air-Part's radial step fails where two-step's does).
+    Below the target it is two-step's best configuration at the highest level it reaches.
     """
     try:
-        two_step = solve_two_step(instance, target, progress=progress, limits=limits)
+        output = solve_two_step(instance, target, progress=progress, limits=limits)
     except TargetNotMetError as error:
         level = float(error.output.statistics.get("reached_target", 0.0))
-        return {"two-step": error.output.configuration}, level, error
-    air_part = solve_two_step(instance, target, contract=False, progress=progress, limits=limits)
-    return {"two-step": two_step.configuration, "air-part": air_part.configuration}, target, None
+        return error.output.configuration, level, error
+    return output.configuration, target, None
 
 
 def solve_lns(
@@ -210,8 +207,9 @@ def solve_lns(
         The satisfaction every session must reach.
     time_limit
         Seconds from the start; at the limit the search returns the best verified
-        configuration so far. Two-step's and Air-Part's seeds are computed to the end first
-        (so lns never returns more relays than two-step). ``None``: until no move helps.
+        configuration so far. Two-step's seed is computed to the end first (so lns never
+        returns more relays than two-step); Air-Part's seed and its search only run while
+        time is left. ``None``: until no move helps.
     progress
         Called with a short line every few seconds (``None``: silent).
     limits
@@ -232,17 +230,21 @@ def solve_lns(
     """
     clock = RunClock(time_limit, progress)
     parameters = {"time_limit": time_limit}
-    seeds, level, error = _seeds(instance, target_lambda, progress, limits)
-    best = None
-    statistics: dict = {}
-    for name, seed in seeds.items():
-        statistics[f"{name.replace('-', '_')}_relays"] = seed.relay_count
-        configuration, stats = improve(instance, seed, level, clock)
-        if best is None or configuration.relay_count < best[0].relay_count:
-            best = (configuration, name, stats)
-    configuration, seed, stats = best
+    seed, level, error = _two_step_seed(instance, target_lambda, progress, limits)
+    statistics: dict = {"two_step_relays": seed.relay_count}
+    configuration, stats = improve(instance, seed, level, clock)
+    best = (configuration, "two-step", stats)
+    # Air-Part reaches the target exactly where two-step does (the same radial step)
+    if error is None and not clock.expired():
+        left = None if clock.deadline is None else max(time_limit - clock.elapsed(), 0.0)
+        air_part = solve_two_step(instance, level, contract=False, time_limit=left, limits=limits)
+        statistics["air_part_relays"] = air_part.configuration.relay_count
+        configuration, stats = improve(instance, air_part.configuration, level, clock)
+        if configuration.relay_count < best[0].relay_count:
+            best = (configuration, "air-part", stats)
+    configuration, seed_name, stats = best
     statistics.update(
-        seed=seed,
+        seed=seed_name,
         rounds=stats.rounds,
         rechained=stats.rechained,
         removed=stats.removed,
