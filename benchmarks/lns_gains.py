@@ -13,7 +13,8 @@ Run from the repository root::
     python benchmarks/lns_gains.py --jobs 2     # writes benchmarks/results/lns/
 
 Options: ``--per-size N`` instances per application count and suite (default 10, spread
-evenly over the suite's files), ``--suites small paradise paradise-enough paradise-enough1``,
+evenly over the suite's files), ``--suites small medium paradise paradise-enough
+paradise-enough1``,
 ``--jobs J`` (default 2), ``--out DIR``.
 """
 
@@ -38,7 +39,7 @@ from skyhaul_opt.solve import solve
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results" / "lns"
-SUITES = ("small", "paradise", "paradise-enough", "paradise-enough1")
+SUITES = ("small", "medium", "paradise", "paradise-enough", "paradise-enough1")
 METHODS = ("two-step", "lns")
 HEADER = [
     "suite",
@@ -121,7 +122,8 @@ def report(rows, args, elapsed) -> str:
         "- both methods through `skyhaul_opt.solve.solve` (every configuration verified) at"
         " target lambda 1; where two-step does not reach it, lns improves two-step's best"
         " configuration at the level two-step reached and the two are compared there",
-        "- lns: default time limit 20 s per instance (both seeds included)",
+        "- lns: default time limit 30 s per instance, counted from the start (the seeds, two-step"
+        " and Air-Part, always finish)",
         "",
         "| suite | apps | instances | both at lambda 1 | two-step relays | lns relays | fewer |"
         " below lambda 1: two-step / lns relays | lns more on any instance |"

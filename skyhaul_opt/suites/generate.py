@@ -33,6 +33,12 @@ def _small(seed: int) -> list[dict[str, Any]]:
     return small_documents(seed)
 
 
+def _medium(seed: int) -> list[dict[str, Any]]:
+    from skyhaul_opt.suites.medium import medium_documents
+
+    return medium_documents(seed)
+
+
 def _paradise(rule: GsRadios) -> Callable[[int], list[dict[str, Any]]]:
     """The generator of the paradise suite with GS radio rule ``rule``."""
 
@@ -50,6 +56,7 @@ PARADISE_RULES: dict[str, GsRadios] = {
 
 SUITES: dict[str, Callable[[int], list[dict[str, Any]]]] = {
     "small": _small,
+    "medium": _medium,
     **{name: _paradise(rule) for name, rule in PARADISE_RULES.items()},
 }
 
