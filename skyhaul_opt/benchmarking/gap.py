@@ -2,7 +2,8 @@
 
 For each instance:
 
-1. the heuristics and baselines (``two-step``, ``air-part``, ``maxcap`` at ``lambda = 1``;
+1. the heuristics and baselines (``two-step``, ``air-part``, ``maxcap`` and ``lns``, beyond the
+   paper, at ``lambda = 1``;
    ``steiner-mst`` and ``min-drone``, which measure their ``lambda``) run through the verifier;
 2. the MILP runs at ``lambda = 1`` on a grid **seeded with every heuristic's relay positions and
    yaws** (``MilpOptions.seeds``), so its optimum is never worse than a heuristic's and the gap
@@ -28,7 +29,7 @@ from skyhaul_opt.bounds import chain_lower_bound
 from skyhaul_opt.formulations.highs_backend import SolverSettings
 from skyhaul_opt.instance import read_instance
 
-MIN_RELAY_METHODS = ("two-step", "air-part", "maxcap")
+MIN_RELAY_METHODS = ("two-step", "air-part", "maxcap", "lns")
 MEASURING_METHODS = ("steiner-mst", "min-drone")
 FIELDS = (
     "instance",

@@ -14,6 +14,7 @@ METHOD_COLOURS = {
     "maxcap": "tab:red",
     "air-part": "tab:orange",
     "two-step": "tab:blue",
+    "lns": "tab:purple",
     "min-drone": "tab:green",
     "milp": "black",
 }
@@ -96,7 +97,8 @@ def plot_relay_gaps(rows: Sequence[dict], ax: Axes | None = None) -> Axes:
         Axes to draw on; a new figure when ``None``.
     """
     ax = _axes(ax)
-    methods = [m for m in ("two-step", "air-part", "maxcap") if any(r["method"] == m for r in rows)]
+    chains = ("two-step", "air-part", "maxcap", "lns")
+    methods = [m for m in chains if any(r["method"] == m for r in rows)]
     gaps = {
         m: [int(float(r["gap_relays"])) for r in rows if r["method"] == m and r["gap_relays"]]
         for m in methods

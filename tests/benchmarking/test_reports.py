@@ -50,9 +50,9 @@ def text(value) -> str:
 
 # per instance: MILP (relays, status, bound), then per method (status, relays, lambda, sat)
 GAP_INSTANCES = {
-    "i1": ((2, "optimal", 2.0), {"two-step": 2, "air-part": 2, "maxcap": 3}, 1, 2),
-    "i2": ((2, "optimal", 2.0), {"two-step": 3, "air-part": 2, "maxcap": None}, 1, 2),
-    "i3": ((4, "time_limit", 3.0), {"two-step": 6, "air-part": 4, "maxcap": 5}, 2, 3),
+    "i1": ((2, "optimal", 2.0), {"two-step": 2, "air-part": 2, "maxcap": 3, "lns": 2}, 1, 2),
+    "i2": ((2, "optimal", 2.0), {"two-step": 3, "air-part": 2, "maxcap": None, "lns": 2}, 1, 2),
+    "i3": ((4, "time_limit", 3.0), {"two-step": 6, "air-part": 4, "maxcap": 5, "lns": 4}, 2, 3),
 }
 STEINER = {"i1": (1, 0.7, 0.5), "i2": (1, 0.8, 0.6), "i3": (2, 0.9, 0.9)}
 
@@ -63,7 +63,7 @@ def gap_rows(chain: int = 2) -> list[dict[str, str]]:
         proven = status == "optimal"
         common = {
             "task": f"{instance}.json",
-            "task_rows": 6,
+            "task_rows": 7,
             "instance": instance,
             "apps": 2,
             "relay_radios": 3,
@@ -113,9 +113,15 @@ def gap_rows(chain: int = 2) -> list[dict[str, str]]:
 
 
 GAP_TIMES = [
-    {"task": f"{i}.json", "task_rows": "6", "method": m, "seconds": repr(s)}
+    {"task": f"{i}.json", "task_rows": "7", "method": m, "seconds": repr(s)}
     for i in GAP_INSTANCES
-    for m, s in (("two-step", 0.25), ("air-part", 0.5), ("maxcap", 0.125), ("milp", 3.0))
+    for m, s in (
+        ("two-step", 0.25),
+        ("air-part", 0.5),
+        ("maxcap", 0.125),
+        ("lns", 1.0),
+        ("milp", 3.0),
+    )
 ]
 
 
@@ -145,6 +151,7 @@ def test_gap_report_headline_numbers():
     assert line_starting(markdown, "| maxcap |") == (
         "| maxcap | 2/3 | 1 | 1 | 1 | 37.5 | 0/2 | 4 | 0.125 |"
     )
+    assert line_starting(markdown, "| lns |") == ("| lns | 3/3 | 0 | 0 | 0 | 0 | 2/2 | 2 | 1 |")
     assert "MILP: median 2 relays, median 3 s per instance" in markdown
     assert line_starting(markdown, "| steiner-mst |") == "| steiner-mst | 1 | 0.800 | 60 % |"
     assert line_starting(markdown, "| min-drone |") == "| min-drone | 0 | 1 | 100 % |"
@@ -160,10 +167,10 @@ def test_gap_report_lists_unproven_instances_and_checks_bounds():
     assert "- grid Steiner optimum <= MILP optimum: True" in markdown
     assert "below on 2, above on 0 of 2 instances" in markdown
     assert line_starting(markdown, "| i1 | 2 |") == (
-        "| i1 | 2 | 3 | 2 | 2 | 3 | 2 | optimal | 2 | 2 | 1 | 2 |"
+        "| i1 | 2 | 3 | 2 | 2 | 3 | 2 | 2 | optimal | 2 | 2 | 1 | 2 |"
     )
     assert line_starting(markdown, "| i2 | 2 |") == (
-        "| i2 | 2 | 3 | 3 | 2 | - | 2 | optimal | 2 | 2 | 1 | 2 |"
+        "| i2 | 2 | 3 | 3 | 2 | - | 2 | 2 | optimal | 2 | 2 | 1 | 2 |"
     )
     for header in ("| method | solved |", "| instance | apps | radios |"):
         head = line_starting(markdown, header)
@@ -558,8 +565,8 @@ def test_the_gap_plot_counts_instances_per_gap():
     ax = plot_relay_gaps(ok)
     assert isinstance(ax, Axes)
     heights = [p.get_height() for p in ax.patches]
-    # two-step gaps 0, 1, 2; air-part 0, 0, 0; maxcap 1, 1
-    assert heights == [1, 1, 1, 3, 0, 0, 0, 2, 0]
+    # two-step gaps 0, 1, 2; air-part 0, 0, 0; maxcap 1, 1; lns 0, 0, 0
+    assert heights == [1, 1, 1, 3, 0, 0, 0, 2, 0, 3, 0, 0]
 
 
 @pytest.mark.filterwarnings("ignore:No artists with labels found")

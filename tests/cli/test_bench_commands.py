@@ -26,7 +26,7 @@ from skyhaul_opt.suites.small import small_document
 from .test_commands import SKYHAUL, skyhaul
 
 SIM_INSTANCES = 12
-MIN_RELAY_METHODS = ("two-step", "air-part", "maxcap")
+MIN_RELAY_METHODS = ("two-step", "air-part", "maxcap", "lns")
 GAP_METHODS = {*MIN_RELAY_METHODS, "steiner-mst", "min-drone", "milp"}
 
 
@@ -160,20 +160,20 @@ def test_a_resume_drops_a_torn_line_and_a_short_task(sim_suite, uninterrupted, t
 
 
 def test_gap_end_to_end_on_two_one_application_instances(tmp_path):
-    """gap: exit 0, 6 rows per instance, the MILP proves optimality on both, bounds hold."""
+    """gap: exit 0, 7 rows per instance, the MILP proves optimality on both, bounds hold."""
     suite = tmp_path / "suite"
     write_suite("tiny-gap", [small_document(1, 1, 2, 0), small_document(1, 1, 3, 0)], suite, 1)
     out = tmp_path / "out"
     result = skyhaul("bench", "gap", suite, "--out", out, "--time-limit", "20", "--no-progress")
     assert result.returncode == 0, result.stderr
     rows = list(csv.DictReader(io.StringIO((out / "gap.csv").read_text())))
-    assert len(rows) == 12
+    assert len(rows) == 14
     by_instance: dict[str, dict[str, dict[str, str]]] = {}
     for row in rows:
         by_instance.setdefault(row["instance"], {})[row["method"]] = row
     assert list(by_instance) == ["small-a1-r2-00", "small-a1-r3-00"]
     for instance, methods in by_instance.items():
-        assert set(methods) == GAP_METHODS and len(methods) == 6, instance
+        assert set(methods) == GAP_METHODS and len(methods) == 7, instance
         milp = methods["milp"]
         assert milp["status"] == "ok" and milp["milp_status"] == "optimal"
         relays = int(milp["relays"])
