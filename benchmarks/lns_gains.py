@@ -122,7 +122,7 @@ def report(rows, args, elapsed) -> str:
         "- both methods through `skyhaul_opt.solve.solve` (every configuration verified) at"
         " target lambda 1; where two-step does not reach it, lns improves two-step's best"
         " configuration at the level two-step reached and the two are compared there",
-        "- lns: default time limit 30 s per instance, counted from the start (the seeds, two-step"
+        "- lns: default time limit 25 s per instance, counted from the start (the seeds, two-step"
         " and Air-Part, always finish)",
         "",
         "| suite | apps | instances | both at lambda 1 | two-step relays | lns relays | fewer |"

@@ -226,7 +226,7 @@ METHODS: dict[str, Method] = {
         Method(
             "lns",
             "beyond the paper: two-step and air-part improved by verified moves (hops sized"
-            " to their radios, relay removal, merges); 30 s limit by default",
+            " to their radios, relay removal, merges); 25 s limit by default",
             _lns,
             check=needs_two_radio_relays("lns"),
             bounded=True,

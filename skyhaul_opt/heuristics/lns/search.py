@@ -39,7 +39,7 @@ from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits
 
 #: Default time limit of the run (seconds): the search stops here, after the seeds (which run to
 #: the end, as two-step's own limit is soft until its first configuration is verified).
-DEFAULT_TIME_LIMIT_S = 30.0
+DEFAULT_TIME_LIMIT_S = 25.0
 
 
 @dataclass
