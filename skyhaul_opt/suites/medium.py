@@ -20,12 +20,12 @@ with ``gs = 0`` for an unlimited GS.
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
 from skyhaul_opt.errors import SkyhaulError
+from skyhaul_opt.suites.draws import scattered_applications
 
 APP_COUNTS = (3, 4, 5, 6, 8)
 GS_RADIOS: tuple[int | str, ...] = (2, 3, 4, "unlimited")
@@ -42,22 +42,7 @@ def gs_choices(apps: int) -> tuple[int | str, ...]:
 
 
 def _applications(rng: np.random.Generator, count: int) -> list[dict[str, Any]]:
-    apps: list[dict[str, Any]] = []
-    while len(apps) < count:
-        r = float(rng.uniform(*DISTANCE_M))
-        theta = float(rng.uniform(0.0, 360.0))
-        x, y = r * math.cos(math.radians(theta)), r * math.sin(math.radians(theta))
-        if any(math.hypot(x - a["x"], y - a["y"]) < MIN_GAP_M for a in apps):
-            continue
-        apps.append(
-            {
-                "id": f"A{len(apps) + 1}",
-                "x": round(x, 3),
-                "y": round(y, 3),
-                "demand_mbps": int(rng.integers(DEMAND_MBPS[0], DEMAND_MBPS[1] + 1)),
-            }
-        )
-    return apps
+    return scattered_applications(rng, count, DISTANCE_M, DEMAND_MBPS, MIN_GAP_M)
 
 
 def two_step_reaches_full(document: dict[str, Any]) -> bool:
