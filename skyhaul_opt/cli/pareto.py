@@ -34,14 +34,20 @@ def pareto_targets(args: argparse.Namespace) -> tuple[str, str]:
             "--pareto",
             f"takes --method {', '.join(PARETO_METHODS)}, not {args.method}",
         )
-    for option, value in (("--output", args.output), ("--budget", args.budget)):
+    for option, value in (
+        ("--output", args.output),
+        ("--budget", args.budget),
+        ("--target-lambda", args.target_lambda),
+        ("--write-model", getattr(args, "write_model", None)),
+    ):
         if value is not None:
             raise InputError("<argument>", "--pareto", f"does not combine with {option}")
-    if args.target_lambda is not None:
-        raise InputError("<argument>", "--pareto", "does not combine with --target-lambda")
     csv_path = args.pareto
-    png_path = str(Path(csv_path).with_suffix(".png"))
     check_output_target(csv_path, "--pareto")
+    path = Path(csv_path)
+    if not path.name or path.suffix.lower() != ".csv":
+        raise InputError(f"--pareto {csv_path}", "", "the curve is a CSV file: name it *.csv")
+    png_path = str(path.with_suffix(".png"))
     check_output_target(png_path, "--pareto")
     return csv_path, png_path
 

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from matplotlib.axes import Axes
 
-from skyhaul_opt.tradeoff.pareto import ParetoCurve
+if TYPE_CHECKING:  # the curve's module runs solvers; the picture needs only its fields
+    from skyhaul_opt.tradeoff.pareto import ParetoCurve
 
 
 def plot_pareto(curve: ParetoCurve, ax: Axes | None = None) -> Axes:

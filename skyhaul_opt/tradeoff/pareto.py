@@ -12,9 +12,14 @@ proven best on the MILP's grid.
 
 Every configuration is verified (:func:`skyhaul_opt.solve.solve`), and the curve records the
 verifier's ``lambda``. A configuration with fewer relays also fits a larger budget, so each point
-is the best of its own run and the points below it: the curve is monotone by construction, and a
-point carried from a smaller budget says so. The knee is the point farthest above the chord from
-the first point to the last (axes scaled to ``[0, 1]``): past it, each relay buys less.
+is the best of its own run and the points below it (on a tie, the one with fewer relays): the
+curve is monotone by construction, and a point carried from a smaller budget says so. At 0 relays
+only MinDrone runs for the heuristics (it is exact there); the MILP runs too. The work is bounded
+by the runs: at most ``N`` budget runs, or ``N x log2(1 / PARETO_TOLERANCE)`` bisection runs, each
+bounded as the method's own (its time limit applies to each).
+
+The knee is the point farthest above the chord from the first point to the last (axes scaled
+to ``[0, 1]``): past it, each relay buys less.
 """
 
 from __future__ import annotations
@@ -95,7 +100,7 @@ class _Runs:
             try:
                 solution, report = solve(self.instance, self.method, level, self.options)
                 self.at[level] = (solution.configuration, report.lam)
-            except TargetNotMetError:
+            except NoSolutionError:  # also TargetNotMetError: nothing at this level
                 self.at[level] = None
         return self.at[level]
 
@@ -139,7 +144,8 @@ def pareto_curve(
     -------
     ParetoCurve
         Points for budgets ``0..N``; the point at ``N`` is the method's own solve at
-        ``lambda = 1`` (or at the highest level it reaches, when it does not reach 1).
+        ``lambda = 1`` (or, for the heuristics, its best configuration below, when it does not
+        reach 1), unless a smaller budget verified a higher ``lambda`` (then carried).
 
     Raises
     ------
@@ -155,10 +161,13 @@ def pareto_curve(
     for budget in range(top_relays):
         candidates = []
         if budget == 0:
+            # MinDrone is exact without relays (only the GS yaw is free); the MILP may prove it
             with contextlib.suppress(SkyhaulError):
                 solution, report = solve(instance, "min-drone", 0.0)
                 candidates.append((solution.configuration, report.lam, "min-drone", False))
-        if method in BUDGET_METHODS:
+        if budget == 0 and method != "milp":
+            pass  # MinDrone's point is the best there
+        elif method in BUDGET_METHODS:
             own = runs.budget(budget)
             if own is not None:
                 candidates.append((own[0], own[1], f"{method} --budget {budget}", own[2]))
@@ -196,14 +205,20 @@ def _top(instance, method, options):
         solution, report = error.solution, error.report
     proven = solution.statistics.get("status") == "optimal"
     configuration = solution.configuration
-    return configuration.relay_count, (configuration, report.lam, f"{method} at lambda 1", proven)
+    source = f"{method} at lambda {solution.target_lambda:.4g}"
+    return configuration.relay_count, (configuration, report.lam, source, proven)
 
 
 def _monotone(method: str, found) -> ParetoCurve:
     points: list[ParetoPoint] = []
     best = None  # (budget, point data) of the best so far
     for budget, item in enumerate(found):
-        if item is not None and (best is None or item[1] >= best[1][1] - 1e-12):
+        # a higher lambda, or the same with no more relays, replaces what smaller budgets had
+        if item is not None and (
+            best is None
+            or item[1] > best[1][1] + 1e-12
+            or (item[1] >= best[1][1] - 1e-12 and item[0].relay_count <= best[1][0].relay_count)
+        ):
             best = (budget, item)
             configuration, lam, source, proven = item
         elif best is not None:

@@ -91,6 +91,7 @@ def test_command_writes_the_csv_and_the_plot(tmp_path):
         (["--method", "min-drone"], "takes --method"),
         (["-o", "s.json"], "does not combine with --output"),
         (["--budget", "1"], "does not combine with --budget"),
+        (["--target-lambda", "0.5"], "does not combine with --target-lambda"),
     ],
 )
 def test_command_refuses_what_does_not_combine(tmp_path, extra, words):
@@ -100,3 +101,12 @@ def test_command_refuses_what_does_not_combine(tmp_path, extra, words):
     assert result.returncode == 2
     assert words in result.stderr and len(result.stderr.strip().splitlines()) == 1
     assert not out.exists()
+
+
+@pytest.mark.parametrize("name", ["curve.png", "curve", "."])
+def test_command_refuses_a_curve_file_not_named_csv(tmp_path, name):
+    """The CSV and its plot must not be one file: a name without .csv is refused in one line."""
+    result = _skyhaul("solve", PAPER / "exp1-far.json", "--pareto", tmp_path / name)
+    assert result.returncode == 2
+    assert "--pareto" in result.stderr and len(result.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in result.stderr

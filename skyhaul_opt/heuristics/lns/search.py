@@ -10,9 +10,10 @@ better result), rounds of moves run until a round changes nothing or the time li
    that carry different sessions).
 
 A trial is kept only when the verifier accepts it at the target and it has fewer relays, so
-the search holds a verified configuration at every step and stops with the best one; every
-move's trials are bounded (a few per application, two per relay, one contraction scan per
-round), and ``progress`` gets the incumbent every few seconds.
+the search holds a verified configuration at every step and stops with the best one (below the
+target, "the target" is the level two-step reached); every move's trials are bounded (a few
+per application, two per relay, contraction passes until no pair merges: each pass that merges
+removes a relay), and ``progress`` gets the incumbent every few seconds.
 
 This goes beyond the paper's model: two-step keeps uniform hops per chain (the paper's
 Init_Deploy), while a chain here has a short first hop where its first radio is shared and
@@ -27,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from skyhaul_opt.configuration.model import Configuration, SolverOutput
-from skyhaul_opt.errors import TargetNotMetError
+from skyhaul_opt.errors import NoSolutionError, SkyhaulError, TargetNotMetError
 from skyhaul_opt.heuristics.clock import STOPPED, RunClock
 from skyhaul_opt.heuristics.contraction import Contractor
 from skyhaul_opt.heuristics.lns.moves import rechain, remove_relay
@@ -185,9 +186,29 @@ def _two_step_seed(
     try:
         output = solve_two_step(instance, target, progress=progress, limits=limits)
     except TargetNotMetError as error:
+        if error.output is None:
+            raise NoSolutionError(_as_lns(error)) from None
         level = float(error.output.statistics.get("reached_target", 0.0))
         return error.output.configuration, level, error
+    except NoSolutionError as error:
+        raise NoSolutionError(_as_lns(error)) from None
     return output.configuration, target, None
+
+
+def _as_lns(error: Exception) -> str:
+    """The seed's message, naming the method the user ran."""
+    return str(error).replace("two-step:", "lns (two-step seed):", 1)
+
+
+def _air_part_seed(instance, level, time_left, limits) -> Configuration | None:
+    """Air-Part's configuration at ``level`` (``None`` if it has none: two-step's stands)."""
+    try:
+        output = solve_two_step(
+            instance, level, contract=False, time_limit=time_left, limits=limits
+        )
+    except SkyhaulError:
+        return None
+    return output.configuration
 
 
 def solve_lns(
@@ -237,11 +258,12 @@ def solve_lns(
     # Air-Part reaches the target exactly where two-step does (the same radial step)
     if error is None and not clock.expired():
         left = None if clock.deadline is None else max(time_limit - clock.elapsed(), 0.0)
-        air_part = solve_two_step(instance, level, contract=False, time_limit=left, limits=limits)
-        statistics["air_part_relays"] = air_part.configuration.relay_count
-        configuration, stats = improve(instance, air_part.configuration, level, clock)
-        if configuration.relay_count < best[0].relay_count:
-            best = (configuration, "air-part", stats)
+        air_part = _air_part_seed(instance, level, left, limits)
+        if air_part is not None:
+            statistics["air_part_relays"] = air_part.relay_count
+            configuration, stats = improve(instance, air_part, level, clock)
+            if configuration.relay_count < best[0].relay_count:
+                best = (configuration, "air-part", stats)
     configuration, seed_name, stats = best
     statistics.update(
         seed=seed_name,
@@ -257,5 +279,5 @@ def solve_lns(
     output = SolverOutput(configuration, parameters, statistics)
     if error is not None:
         statistics.update(target_met=False, reached_target=level)
-        raise TargetNotMetError(str(error).replace("two-step:", "lns (two-step seed):"), output)
+        raise TargetNotMetError(_as_lns(error), output)
     return output

@@ -118,8 +118,9 @@ def fewest_hops(
     Returns
     -------
     SizedChain or None
-        ``None`` when no chain fits: a first hop shorter than ``shortest``, or later hops
-        too short to advance.
+        ``None`` when no chain fits: a first-hop limit below ``shortest``, later hops too
+        short to advance, or a distance that even the fewest hops of at least ``shortest``
+        overshoot.
     """
     if not (first_max >= shortest and first_max > 0 and distance >= 0):
         return None
@@ -127,18 +128,22 @@ def fewest_hops(
         return SizedChain((min(distance, first_max),)) if distance >= shortest else None
     if not other_max >= max(shortest, 1e-9) or math.cos(delta) <= 0:
         return None
-    # reach with every hop at its longest grows by at least other_max cos(delta) per two hops
+    # reach with every hop at its longest grows by about other_max cos(delta) per hop
     estimate = math.ceil(distance / (other_max * math.cos(delta))) + 2
     low = 2
     for hops in range(low, min(estimate, MAX_HOPS) + 1):
         if reach(_others(hops, first_max, other_max), delta) >= distance * (1 - REACH_TOL):
-            return SizedChain(tuple(_sized(hops, distance, first_max, other_max, delta, shortest)))
+            lengths = _sized(hops, distance, first_max, other_max, delta, shortest)
+            return None if lengths is None else SizedChain(tuple(lengths))
     return None
 
 
 def _sized(
     hops: int, distance: float, first_max: float, other_max: float, delta: float, shortest: float
-) -> np.ndarray:
+) -> np.ndarray | None:
+    """The lengths of ``hops`` hops (``None`` if even the shortest hops overshoot)."""
+    if reach(np.full(hops, shortest), delta) > distance * (1 + REACH_TOL):
+        return None  # more hops only reach farther: no chain fits
     first = min(max(_shortest_first(hops, distance, other_max, delta), shortest), first_max)
     lengths = _others(hops, first, other_max)
     if reach(lengths, delta) <= distance * (1 + REACH_TOL):

@@ -135,6 +135,8 @@ def test_infeasible_chains_are_none():
     assert fewest_hops(100.0, 5.0, 50.0, 0.0, 10.0) is None
     assert fewest_hops(100.0, 50.0, 5.0, 0.0, 10.0) is None
     assert fewest_hops(100.0, 150.0, 5.0, 0.0, 10.0) == SizedChain((100.0,))
+    # one hop is too long for the first-hop limit, two of at least 100 m overshoot
+    assert fewest_hops(180.0, 150.0, 100.0, 0.0, 100.0) is None
 
 
 @pytest.mark.parametrize("side", [1, -1])
