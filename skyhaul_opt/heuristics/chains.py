@@ -17,7 +17,7 @@ from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
 from skyhaul_opt.geometry import TWO_PI
 from skyhaul_opt.heuristics.sector_planner import ChainPlan
 from skyhaul_opt.heuristics.spacing import make_room
-from skyhaul_opt.heuristics.zigzag import chain_points, chain_yaw, half_turn
+from skyhaul_opt.heuristics.zigzag import chain_points, chain_yaw_between, half_turn
 from skyhaul_opt.instance.model import GS_ID, Instance
 from skyhaul_opt.instance.naming import relay_namer
 from skyhaul_opt.verifier import verify
@@ -45,12 +45,7 @@ def build_chains(instance: Instance, gs_yaw: float, plans: dict[str, ChainPlan])
         nodes = [np.zeros(2), *points, app.position]
         ids = []
         for k, point in enumerate(points, start=1):
-            before, after = nodes[k - 1], nodes[k + 1]
-            yaw = chain_yaw(
-                layout,
-                math.atan2(before[1] - point[1], before[0] - point[0]),
-                math.atan2(after[1] - point[1], after[0] - point[0]),
-            )
+            yaw = chain_yaw_between(layout, nodes[k - 1], point, nodes[k + 1])
             rid = name(len(relays) + 1)
             relays.append(NodePose(rid, float(point[0]), float(point[1]), yaw))
             ids.append(rid)

@@ -153,3 +153,14 @@ def chain_yaw(layout: RadioLayout, bearing_in: float, bearing_out: float) -> flo
                 best_gap = gap
                 best_yaw = first + 0.5 * float(wrap_angle(second - first))
     return best_yaw % layout.period
+
+
+def chain_yaw_between(
+    layout: RadioLayout, before: np.ndarray, here: np.ndarray, after: np.ndarray
+) -> float:
+    """:func:`chain_yaw` of a relay at ``here`` between neighbours at ``before`` and ``after``."""
+    return chain_yaw(
+        layout,
+        math.atan2(before[1] - here[1], before[0] - here[0]),
+        math.atan2(after[1] - here[1], after[0] - here[0]),
+    )

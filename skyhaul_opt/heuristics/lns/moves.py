@@ -24,7 +24,7 @@ import numpy as np
 from skyhaul_opt.heuristics.lns.sized_chain import fewest_hops, sized_chain_points
 from skyhaul_opt.heuristics.spacing import make_room
 from skyhaul_opt.heuristics.working import Working
-from skyhaul_opt.heuristics.zigzag import chain_yaw, half_turn
+from skyhaul_opt.heuristics.zigzag import chain_yaw_between, half_turn
 from skyhaul_opt.instance.model import GS_ID
 from skyhaul_opt.margins import safe_range
 
@@ -100,13 +100,14 @@ def rechain(working: Working, app: str, target: float) -> Iterator[Working]:
         tried.add(sized.lengths)
         for side in (1, -1) if delta > 0 else (1,):
             points = sized_chain_points(begin, end, sized, delta, side)
-            yield _with_tail(working, app, start, points)
+            yield _with_tail(working, app, start, set(old_tail), points)
 
 
-def _with_tail(working: Working, app: str, junction: str, points: np.ndarray) -> Working:
+def _with_tail(
+    working: Working, app: str, junction: str, old: set[str], points: np.ndarray
+) -> Working:
+    """A trial whose relays ``old`` behind ``junction`` give way to new ones at ``points``."""
     trial = working.copy()
-    chain = app_chain(working, app)
-    old = set(chain[chain.index(junction) + 1 : -1])
     placed = np.array([p for n, p in trial.position.items() if n not in old]).reshape(-1, 2)
     safety = trial.instance.flight.safety_distance
     tail = []
@@ -118,11 +119,7 @@ def _with_tail(working: Working, app: str, junction: str, points: np.ndarray) ->
     nodes = [junction, *tail, app]
     for k, relay in enumerate(tail, start=1):
         before, here, after = (trial.position[nodes[k + d]] for d in (-1, 0, 1))
-        trial.yaw[relay] = chain_yaw(
-            trial.instance.relay_radios,
-            math.atan2(*(before - here)[::-1]),
-            math.atan2(*(after - here)[::-1]),
-        )
+        trial.yaw[relay] = chain_yaw_between(trial.instance.relay_radios, before, here, after)
     return settle(trial, [junction] if junction != GS_ID else [])
 
 
@@ -140,13 +137,7 @@ def remove_relay(working: Working, relay: str) -> Iterator[Working]:
     around = sorted(working.neighbours(relay))
     relays = [n for n in around if n in working.relays]
     trial = working.copy()
-    trial.set_routes(routes)
-    if any(not _simple(path) for path in trial.routes.values()):
-        return
+    trial.set_routes(routes)  # a simple path stays simple without one of its nodes
     yield settle(trial.copy(), relays)
     if GS_ID in around:
         yield settle(trial, [*relays, GS_ID, *relays])
-
-
-def _simple(path: list[str]) -> bool:
-    return len(set(path)) == len(path)

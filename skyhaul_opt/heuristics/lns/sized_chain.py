@@ -130,8 +130,7 @@ def fewest_hops(
         return None
     # reach with every hop at its longest grows by about other_max cos(delta) per hop
     estimate = math.ceil(distance / (other_max * math.cos(delta))) + 2
-    low = 2
-    for hops in range(low, min(estimate, MAX_HOPS) + 1):
+    for hops in range(2, min(estimate, MAX_HOPS) + 1):
         if reach(_others(hops, first_max, other_max), delta) >= distance * (1 - REACH_TOL):
             lengths = _sized(hops, distance, first_max, other_max, delta, shortest)
             return None if lengths is None else SizedChain(tuple(lengths))
