@@ -330,10 +330,9 @@ def method_options(args: argparse.Namespace, auto_seeds) -> dict[str, Any]:
         return {"grid": _grid(args), "settings": _settings(args), **limits}
     options: dict[str, Any] = dict(limits)
     if "time_limit" in HEURISTIC_OPTIONS[args.method]:
-        options["time_limit"] = args.time_limit
+        if args.time_limit is not None:  # otherwise the method's own default (lns: 25 s)
+            options["time_limit"] = args.time_limit
         options["progress"] = None if args.quiet else _progress
-    if args.method == "lns" and args.time_limit is None:
-        del options["time_limit"]  # its own default limit, not "no limit"
     if args.method in ("two-step", "air-part"):
         options.update(budget=args.budget, yaw_step_deg=args.yaw_step)
     if args.method == "two-step":
