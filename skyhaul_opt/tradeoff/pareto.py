@@ -3,12 +3,12 @@
 For a method that minimizes relays at a target (two-step, air-part, maxcap, lns), the curve runs
 from 0 relays up to the count its own solve at ``lambda = 1`` needs (``N``). The point at ``N``
 is that solve; below it, each relay budget ``b`` takes the highest target at which the method's
-configuration has at most ``b`` relays: the method's own budget mode where it has one (two-step,
-air-part), otherwise a bisection on the target (:func:`~skyhaul_opt.heuristics.best_lambda.
-highest_reachable`; runs at the same target are shared between budgets). At ``b = 0`` MinDrone
-(the best GS yaw without relays, exact for that count) competes too. With ``milp`` each budget is
-the MILP's own fixed-budget variant (maximize ``lambda``); a point whose status is optimal is the
-proven best on the MILP's grid.
+configuration has at most ``b`` relays, by bisection on the target
+(:func:`~skyhaul_opt.heuristics.best_lambda.highest_reachable`); the runs at one target are made
+once and shared by every budget. At ``b = 0`` MinDrone gives the point (the best GS yaw without
+relays, exact for that count). With ``milp`` each budget is the MILP's own fixed-budget variant
+(maximize ``lambda``), and MinDrone competes at 0; a point whose status is optimal is the proven
+best on the MILP's grid.
 
 Every configuration is verified (:func:`skyhaul_opt.solve.solve`), and the curve records the
 verifier's ``lambda``. A configuration with fewer relays also fits a larger budget, so each point
@@ -104,8 +104,17 @@ class _Runs:
                 self.at[level] = None
         return self.at[level]
 
+    def within(self, budget: int) -> tuple[float, tuple[Configuration, float]] | None:
+        """The highest target whose configuration has at most ``budget`` relays (bisection)."""
+
+        def fits(level: float):
+            found = self.target(level)
+            return found if found is not None and found[0].relay_count <= budget else None
+
+        return highest_reachable(fits, 1.0, RunClock(), PARETO_TOLERANCE)
+
     def budget(self, budget: int) -> tuple[Configuration, float, bool] | None:
-        """The method's own budget variant (maximize lambda with at most ``budget`` relays)."""
+        """The MILP's fixed-budget variant (maximize lambda with at most ``budget`` relays)."""
         options = {**self.options, "budget": budget}
         try:
             solution, report = solve(self.instance, self.method, None, options)
@@ -113,11 +122,6 @@ class _Runs:
             return None
         proven = solution.statistics.get("status") == "optimal"
         return solution.configuration, report.lam, proven
-
-
-#: Methods with a budget variant of their own (``budget=``: maximize lambda with at most that
-#: many relays); the others are bisected on the target.
-BUDGET_METHODS = ("two-step", "air-part", "milp")
 
 
 def pareto_curve(
@@ -165,19 +169,12 @@ def pareto_curve(
             with contextlib.suppress(SkyhaulError):
                 solution, report = solve(instance, "min-drone", 0.0)
                 candidates.append((solution.configuration, report.lam, "min-drone", False))
-        if budget == 0 and method != "milp":
-            pass  # MinDrone's point is the best there
-        elif method in BUDGET_METHODS:
+        if method == "milp":
             own = runs.budget(budget)
             if own is not None:
-                candidates.append((own[0], own[1], f"{method} --budget {budget}", own[2]))
-        else:
-            best = highest_reachable(
-                lambda level, b=budget: _within(runs.target(level), b),
-                1.0,
-                RunClock(),
-                PARETO_TOLERANCE,
-            )
+                candidates.append((own[0], own[1], f"milp --budget {budget}", own[2]))
+        elif budget > 0:
+            best = runs.within(budget)
             if best is not None:
                 level, (configuration, lam) = best
                 candidates.append((configuration, lam, f"{method} at lambda {level:.4f}", False))
@@ -189,10 +186,6 @@ def pareto_curve(
     if progress is not None:
         progress(f"pareto: {top_relays} relays: lambda {top[1]:.4f} (the method's own solve)")
     return _monotone(method, found)
-
-
-def _within(found, budget: int):
-    return found if found is not None and found[0].relay_count <= budget else None
 
 
 def _top(instance, method, options):
