@@ -3,7 +3,8 @@
 An arc ``i -> j`` of session ``k`` runs from its source or a site to a site or its sink, over
 a link whose best capacity carries ``target * T_k``, and lies on a source-sink path of finite
 length (at most ``relay_limit + 1`` hops when a relay limit is known: a simple path through
-``h`` relays uses ``h`` distinct sites).
+``h`` relays uses ``h`` distinct sites). A session restricted to some nodes (a neighbourhood
+search's fixing) gets only the arcs between them.
 """
 
 from __future__ import annotations
@@ -15,7 +16,9 @@ from scipy.sparse.csgraph import shortest_path
 from skyhaul_opt.formulations.kinds import SITE
 
 
-def session_arcs(instance, kind, links, c_link, c_cap, demands, need, relay_limit):
+def session_arcs(
+    instance, kind, links, c_link, c_cap, demands, need, relay_limit, session_nodes=None
+):
     """Per session: directed links it may use, on a short enough source-sink path."""
     best = np.zeros(len(links))
     np.maximum.at(best, c_link, c_cap)
@@ -28,6 +31,9 @@ def session_arcs(instance, kind, links, c_link, c_cap, demands, need, relay_limi
         carries = best >= need * demands[s] * (1 - 1e-12)
         if need == 0:
             carries = best > 0
+        allowed = None if session_nodes is None else session_nodes[s]
+        if allowed is not None:
+            carries = carries & allowed[links[:, 0]] & allowed[links[:, 1]]
         tails = []
         for tail_end in (0, 1):
             tail, head = links[:, tail_end], links[:, 1 - tail_end]

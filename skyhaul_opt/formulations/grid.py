@@ -170,7 +170,8 @@ def uniform_yaws(layout: RadioLayout, count: int) -> np.ndarray:
     return np.arange(count) * (layout.period / count)
 
 
-def _with_yaws(base: np.ndarray, extra: list[float], period: float) -> np.ndarray:
+def with_yaws(base: np.ndarray, extra: list[float], period: float) -> np.ndarray:
+    """The sorted union of ``base`` and the ``extra`` yaws taken modulo ``period``."""
     values = np.concatenate([base, np.mod(np.asarray(extra, dtype=float), period)])
     values = np.sort(values)
     keep = np.concatenate([[True], np.diff(values) > 1e-12])
@@ -253,11 +254,11 @@ def discretize(
 
     relay_layout = instance.relay_radios
     base = uniform_yaws(relay_layout, params.yaw_count)
-    site_yaws = [_with_yaws(base, extra, relay_layout.period) for extra in extra_yaws]
+    site_yaws = [with_yaws(base, extra, relay_layout.period) for extra in extra_yaws]
     gs_layout = instance.ground_station
     gs_yaws = uniform_yaws(gs_layout, params.yaw_count)
     if not gs_layout.unlimited:
-        gs_yaws = _with_yaws(gs_yaws, gs_seed_yaws, gs_layout.period)
+        gs_yaws = with_yaws(gs_yaws, gs_seed_yaws, gs_layout.period)
     return Discretization(
         sites=np.array(sites, dtype=float).reshape(-1, 2),
         seeded=np.array(seeded, dtype=bool),

@@ -134,6 +134,9 @@ def to_highs_lp(model: MatrixModel) -> highspy.HighsLp:
     return lp
 
 
+# HiGHS's reported status when its reported objective is not the returned solution's
+UNPROVEN = "unproven"
+
 _STATUS = {
     "kOptimal": "optimal",
     "kTimeLimit": "time_limit",
@@ -207,6 +210,8 @@ def solve_matrix_model(
     bound = info.mip_dual_bound
     bound = sign * bound if np.isfinite(bound) else None
     gap = float(info.mip_gap) if has_solution and np.isfinite(info.mip_gap) else None
+    if has_solution:
+        status, objective, gap = _trusted(model, values, status, objective, bound, gap, sign)
     if status == "optimal" and has_solution:
         gap = gap if gap is not None else 0.0
     return MilpOutcome(
@@ -220,3 +225,21 @@ def solve_matrix_model(
         nodes=int(info.mip_node_count),
         warm_start_accepted=accepted,
     )
+
+
+def _trusted(model, values, status, objective, bound, gap, sign):
+    """Status, objective and gap that agree with the solution HiGHS returned.
+
+    HiGHS can report an objective that is not its solution's (seen with a warm start that
+    presolve reduces the problem around: "optimal", objective and bound 0, for a solution of
+    cost 1; cf. ERGO-Code/HiGHS issue 2900). The objective is then recomputed from the
+    solution, and an "optimal" whose bound no longer meets it becomes ``"unproven"``.
+    """
+    computed = sign * float(model.cost @ values)
+    if abs(computed - objective) <= 1e-6 * (1.0 + abs(computed)):
+        return status, objective, gap
+    if bound is not None:
+        gap = abs(computed - bound) / max(abs(computed), 1e-10)
+    if status == "optimal" and (bound is None or gap > 1e-6):
+        status = UNPROVEN
+    return status, computed, gap

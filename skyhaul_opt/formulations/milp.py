@@ -22,7 +22,7 @@ from pathlib import Path
 from skyhaul_opt.configuration.model import Configuration, SolverOutput
 from skyhaul_opt.errors import InputError, NoSolutionError
 from skyhaul_opt.formulations.decode import FormulationError, decode, warm_start
-from skyhaul_opt.formulations.grid import GridParameters, discretize
+from skyhaul_opt.formulations.grid import Discretization, GridParameters, discretize
 from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model
 from skyhaul_opt.formulations.matrix_model import build_matrix_model
 from skyhaul_opt.formulations.tables import build_tables
@@ -163,7 +163,11 @@ def _relay_floor(instance: Instance, options: MilpOptions, grid) -> dict:
 
 
 def solve_milp(
-    instance: Instance, target_lambda: float = 1.0, options: MilpOptions | None = None
+    instance: Instance,
+    target_lambda: float = 1.0,
+    options: MilpOptions | None = None,
+    discretization: Discretization | None = None,
+    session_nodes: list | None = None,
 ) -> SolverOutput:
     """Solve DCR exactly on a discretization.
 
@@ -176,6 +180,13 @@ def solve_milp(
         budget.
     options
         Grid, variant, solver and seeds.
+    discretization
+        The candidate sites and yaws to solve on (e.g. a restricted grid of a large
+        neighbourhood search); the seeds' relays must be among its sites for a warm start.
+        ``None``: generated from ``options.grid`` with the seeds added exactly.
+    session_nodes
+        Per session, the nodes its routes may use (see :func:`~.tables.build_tables`);
+        ``None``: every session may use every node.
 
     Returns
     -------
@@ -206,11 +217,14 @@ def solve_milp(
     relay_limit = min(limits) if limits else None
 
     begin = time.perf_counter()
-    check_grid(instance, "milp", options.grid, options.limits)
-    grid = discretize(instance, options.grid, [s for s, _ in seeds])
+    if discretization is None:
+        check_grid(instance, "milp", options.grid, options.limits)
+        grid = discretize(instance, options.grid, [s for s, _ in seeds])
+    else:
+        grid = discretization
     site_yaws = max((len(y) for y in grid.site_yaws), default=0)
     check_tables(instance, "milp", grid.sites, site_yaws, len(grid.gs_yaws), options.limits)
-    tables = build_tables(instance, grid, variant.target, relay_limit)
+    tables = build_tables(instance, grid, variant.target, relay_limit, session_nodes)
     tables_seconds = time.perf_counter() - begin
     sizes = tables.sizes()
     floor = _relay_floor(instance, options, grid) if variant.target is not None else {}

@@ -239,6 +239,7 @@ def build_tables(
     grid: Discretization,
     target: float | None = 1.0,
     relay_limit: int | None = None,
+    session_nodes: list[np.ndarray | None] | None = None,
 ) -> Tables:
     """Precompute the MILP's data, with every exact reduction applied.
 
@@ -255,6 +256,11 @@ def build_tables(
         An upper bound on the relays of the solutions of interest (the budget, the fleet, or
         the relays of a seed). A simple path through ``h`` relays uses ``h`` distinct sites, so
         arcs that lie on no source-sink path of at most ``relay_limit + 1`` hops are dropped.
+    session_nodes
+        Per session (in ``instance.sessions`` order), a boolean mask over the nodes (GS,
+        applications, then the grid's sites) that its arcs may use, or ``None`` for all: a
+        large-neighbourhood search fixes the routes of the sessions outside its window so.
+        ``None``: no session is restricted.
 
     Returns
     -------
@@ -264,7 +270,7 @@ def build_tables(
     kind, _, _ = _node_arrays(instance, grid)
     alive = kind == SITE
     while True:
-        tables = _build(instance, grid, target, relay_limit, alive.copy())
+        tables = _build(instance, grid, target, relay_limit, alive.copy(), session_nodes)
         used = np.zeros(len(kind), dtype=bool)
         used[tables.arc_tail] = used[tables.arc_head] = True
         unused = alive & ~used
@@ -274,7 +280,7 @@ def build_tables(
         alive &= used  # sites on no usable arc: drop them and their links, yaws, combos
 
 
-def _build(instance, grid, target, relay_limit, alive_sites) -> Tables:
+def _build(instance, grid, target, relay_limit, alive_sites, session_nodes) -> Tables:
     kind, positions, site_of = _node_arrays(instance, grid)
     links, length, conflicts = _candidate_links(instance, kind, positions)
     reductions = {"sites_generated": int(np.sum(kind == SITE))}
@@ -335,7 +341,9 @@ def _build(instance, grid, target, relay_limit, alive_sites) -> Tables:
     radio_node[group_i], radio_node[group_j] = node_i, node_j
     radio_yaw[group_i], radio_yaw[group_j] = c_yi, c_yj
 
-    arcs = session_arcs(instance, kind, links_now, c_link, c_cap, demands, need, relay_limit)
+    arcs = session_arcs(
+        instance, kind, links_now, c_link, c_cap, demands, need, relay_limit, session_nodes
+    )
     used_sites = np.zeros(len(kind), dtype=bool)
     used_sites[links_now.ravel()] = True
     conflicts = (

@@ -1,11 +1,21 @@
-"""The HiGHS backend: solves keep working when runs ask for different thread counts."""
+"""The HiGHS backend: thread counts may change between runs; objectives are trusted.
+
+Solves keep working when runs ask for different thread counts, and the reported objective is
+always the returned solution's (never a wrong "optimal").
+"""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from skyhaul_opt.formulations.binary_program import BinaryProgram
-from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model
+from skyhaul_opt.formulations.highs_backend import (
+    UNPROVEN,
+    SolverSettings,
+    _trusted,
+    solve_matrix_model,
+)
 
 
 def _cover_model():
@@ -27,3 +37,32 @@ def test_changing_the_thread_count_between_runs_still_solves(sequence):
     for threads in sequence:
         outcome = solve_matrix_model(_cover_model(), SolverSettings(threads=threads))
         assert outcome.status == "optimal" and outcome.objective == pytest.approx(1.0)
+
+
+def test_an_objective_that_is_not_the_solutions_is_recomputed_and_unproven():
+    """HiGHS saying "optimal, objective 0, bound 0" for a solution of cost 1 is not trusted.
+
+    (Seen with a warm-started restricted DCR model; cf. ERGO-Code/HiGHS issue 2900.) The
+    objective becomes the solution's cost and the status "unproven", with its gap.
+    """
+    model = _cover_model()
+    values = np.array([1.0, 0.0, 1.0])  # feasible, cost 2
+    status, objective, gap = _trusted(model, values, "optimal", 0.0, 0.0, 0.0, 1.0)
+    assert (status, objective, gap) == (UNPROVEN, 2.0, 1.0)
+    # an agreeing report is kept as it is
+    assert _trusted(model, np.array([0.0, 1.0, 0.0]), "optimal", 1.0, 1.0, 0.0, 1.0) == (
+        "optimal",
+        1.0,
+        0.0,
+    )
+
+
+def test_every_solve_reports_its_solutions_own_objective():
+    """Whatever HiGHS says, the outcome's objective is cost @ values."""
+    model = _cover_model()
+    start = np.array([1.0, 0.0, 1.0])
+    for warm in (None, start):
+        outcome = solve_matrix_model(model, SolverSettings(threads=1), warm)
+        assert outcome.objective == pytest.approx(float(model.cost @ outcome.values))
+        if outcome.status == "optimal":
+            assert outcome.bound == pytest.approx(outcome.objective)

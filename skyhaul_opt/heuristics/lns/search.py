@@ -9,6 +9,13 @@ better result), rounds of moves run until a round changes nothing or the time li
 3. merge any two relays (the contraction of the angular step on every pair, not only pairs
    that carry different sessions).
 
+When the rounds change nothing, the large moves (if given) run on the best configuration of
+both seeds: each returns a verified configuration with fewer relays or ``None``, and after one
+that helps the rounds run again. The command line's ``lns`` gives the MILP window move
+(:mod:`skyhaul_opt.formulations.milp_window`: a fine local grid in a window, everything else
+fixed, the restricted DCR MILP seeded with the incumbent); it is passed in, not imported, so
+that the heuristics do not depend on the MILP.
+
 A trial is kept only when the verifier accepts it at the target and it has fewer relays, so
 the search holds a verified configuration at every step and stops with the best one (below the
 target, "the target" is the level two-step reached); every move's trials are bounded (a few
@@ -22,8 +29,9 @@ long hops where the radios are its own (DESIGN's capacity model is unchanged).
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
@@ -43,6 +51,15 @@ from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits
 DEFAULT_TIME_LIMIT_S = 25.0
 
 
+class LargeMove(Protocol):
+    """A move that re-solves part of a configuration: fewer relays, verified, or ``None``."""
+
+    def __call__(
+        self, instance: Instance, incumbent: Configuration, target: float, clock: RunClock
+    ) -> Configuration | None:
+        """A verified configuration with fewer relays than ``incumbent``, or ``None``."""
+
+
 @dataclass
 class SearchStats:
     """What the local search did (accepted moves per kind)."""
@@ -51,6 +68,7 @@ class SearchStats:
     rechained: int = 0
     removed: int = 0
     merged: int = 0
+    large: int = 0
     trials: int = 0
     stopped: bool = False
     history: list[int] = field(default_factory=list)  # relays after each round
@@ -111,6 +129,27 @@ class LocalSearch:
                 break
         return working
 
+    def run_large(self, working: Working, moves: Sequence[LargeMove]) -> Working:
+        """Large moves until none helps, each success followed by :meth:`run`."""
+        while moves and not self._out_of_time(working):
+            found = None
+            for move in moves:
+                candidate = move(self.instance, working.configuration(), self.target, self.clock)
+                if candidate is not None:
+                    trial = Working(self.instance, candidate)
+                    if self._accepts(trial, working):
+                        found = trial
+                        break
+                if self._out_of_time(working):
+                    break
+            if found is None:
+                break
+            working = self._accepted("large", found)
+            self.stats.large += 1
+            self.stats.history.append(len(working.relays))
+            working = self.run(working)
+        return working
+
     def _round(self, working: Working) -> Working:
         for app in [a.id for a in self.instance.applications]:
             if self._out_of_time(working):
@@ -147,6 +186,7 @@ def improve(
     target: float,
     clock: RunClock | None = None,
     on_accept: Callable[[str, Configuration], None] | None = None,
+    large_moves: Sequence[LargeMove] = (),
 ) -> tuple[Configuration, SearchStats]:
     """The local search from one verified configuration.
 
@@ -162,6 +202,8 @@ def improve(
         Time limit and progress (``None``: no limit).
     on_accept
         Called with the move's name and every configuration the search accepts.
+    large_moves
+        Tried when the rounds change nothing (see the module); none by default.
 
     Returns
     -------
@@ -170,6 +212,7 @@ def improve(
     """
     search = LocalSearch(instance, target, clock or RunClock(), on_accept)
     working = search.run(Working(instance, configuration))
+    working = search.run_large(working, large_moves)
     return working.configuration(), search.stats
 
 
@@ -217,6 +260,7 @@ def solve_lns(
     time_limit: float | None = DEFAULT_TIME_LIMIT_S,
     progress: Callable[[str], None] | None = None,
     limits: WorkLimits = DEFAULT_LIMITS,
+    large_moves: Sequence[LargeMove] = (),
 ) -> SolverOutput:
     """Two-step and Air-Part, each improved by the local search; the one with fewer relays.
 
@@ -235,6 +279,9 @@ def solve_lns(
         Called with a short line every few seconds (``None``: silent).
     limits
         Work limits checked before any work (those of two-step).
+    large_moves
+        Run on the better of the two results while time is left (see the module); the
+        registered method ``lns`` passes the MILP window move.
 
     Returns
     -------
@@ -265,12 +312,18 @@ def solve_lns(
             if configuration.relay_count < best[0].relay_count:
                 best = (configuration, "air-part", stats)
     configuration, seed_name, stats = best
+    if large_moves and not clock.expired():
+        search = LocalSearch(instance, level, clock)
+        search.stats = stats  # the polish continues the winning seed's record
+        configuration = search.run_large(Working(instance, configuration), large_moves)
+        configuration = configuration.configuration()
     statistics.update(
         seed=seed_name,
         rounds=stats.rounds,
         rechained=stats.rechained,
         removed=stats.removed,
         merged=stats.merged,
+        large_moves=stats.large,
         trials=stats.trials,
         relays_by_round=stats.history,
     )

@@ -6,6 +6,7 @@ It also reaches the MILP's counts on the paper's experiments and the small suite
 from __future__ import annotations
 
 import csv
+import dataclasses
 import subprocess
 import sys
 from pathlib import Path
@@ -162,3 +163,25 @@ def test_command_line_solves_and_refuses_foreign_options(tmp_path):
     refused = _skyhaul("solve", PAPER / "exp1-far.json", "--method", "lns", "--budget", "1")
     assert refused.returncode == 2
     assert "--budget" in refused.stderr and len(refused.stderr.strip().splitlines()) == 1
+
+
+def test_a_large_move_is_kept_only_when_the_verifier_accepts_it():
+    """A large move's configuration with fewer relays but broken routes is refused.
+
+    The search verifies what a large move returns (it never trusts the move), calls it again
+    after one that helps, and stops when it returns ``None``.
+    """
+    instance = read_instance(PAPER / "exp1-far.json")
+    seed = solve_two_step(instance, 1.0).configuration
+    calls = []
+
+    def broken(instance_, incumbent, target, clock):
+        calls.append(incumbent.relay_count)
+        if len(calls) > 1:
+            return None
+        # one relay fewer, but every route still names it: the verifier must refuse this
+        return dataclasses.replace(incumbent, relays=incumbent.relays[1:])
+
+    best, stats = improve(instance, seed, 1.0, large_moves=(broken,))
+    assert stats.large == 0 and len(calls) == 1
+    assert verify(instance, best, target=1.0).feasible
