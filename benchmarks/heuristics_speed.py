@@ -1,4 +1,4 @@
-"""Benchmark: solve time of two-step and the baselines by instance size, and its growth.
+"""Benchmark: solve time of two-step, lns and the baselines by instance size, and its growth.
 
 Instances follow the paper's large-scale simulation: applications scattered in a 900 m disc
 around the GS, demands uniform in 100-1000 Mbps, 3-radio relays, and a GS with unlimited radios
@@ -9,16 +9,25 @@ size the GS itself saturates at 80 apps and the chain methods time their search 
 highest reachable lambda, not a plan). For each size
 (5, 10, 20, 40, 80 applications) and method, the median wall time over the instances is
 reported, with the median relays; infeasible draws (a method finds no configuration; for the
-chain methods two-step, air-part and maxcap this includes ``TargetNotMetError``, a run that
-did not reach lambda 1) are counted, not timed. The growth of two-step's time is fitted against
-applications, sessions per GS sector and relays per sector, to set against the paper's
-``O(M (K^3 + N^3))``.
+chain methods two-step, lns, air-part and maxcap this includes ``TargetNotMetError``, a run
+that did not reach lambda 1) are counted, not timed. Every configuration found is checked by
+the verifier at the target (the results CSV records its verdict). The growth of two-step's time
+is fitted against applications, sessions per GS sector and relays per sector, to set against
+the paper's ``O(M (K^3 + N^3))``.
+
+On every instance, in both series, ``lns`` (two-step's configuration improved by verified
+moves) runs right after two-step with its default time limit (25 s, counted from its start; its
+two-step seed always runs to the end first, so a run can take longer); no time limit is passed.
+Per series the report sets lns beside two-step: per size the median times on the instances
+where both reached lambda 1, lns's longest run (whatever its outcome), both methods' total
+relays and the share lns saves, and whether every 20-application instance finished within
+30 s, the target of issue 12 (naming the longest run).
 
 In the 3-radio series two-step also runs with the old exhaustive GS yaw search
-(``yaw_search="exhaustive"``), right after the default cached one on the same instance, so the
-two are timed side by side in one run; the script stops with an error if they ever return
-different configurations. (With an unlimited GS the radial step always takes the exhaustive
-search, so there is nothing to compare.)
+(``yaw_search="exhaustive"``) on the same instance, right after the default cached search and
+lns, so the two searches are timed side by side in one run; the script stops with an error if
+they ever return different configurations. (With an unlimited GS the radial step always takes
+the exhaustive search, so there is nothing to compare.)
 
 Run from the repository root::
 
@@ -27,7 +36,9 @@ Run from the repository root::
 Options: ``--instances N`` per size (default 10), ``--sizes 5 10 20 40 80``,
 ``--largest-instances N`` at the largest size (default: ``--instances``),
 ``--exhaustive-up-to N`` (the exhaustive search runs at sizes up to N apps, default 80),
-``--seed S`` (default 1), ``--out DIR`` (default benchmarks/results/heuristics/).
+``--seed S`` (default 1), ``--out DIR`` (default benchmarks/results/heuristics/). lns has no
+option: it always runs, with its default time limit, so each instance costs up to about 25 s
+more than before (a full default run: up to about 90 runs of lns, 40 min).
 """
 
 from __future__ import annotations
@@ -36,12 +47,14 @@ import argparse
 import statistics
 import sys
 import time
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
 from _common import provenance, write_csv
 
 from skyhaul_opt.errors import NoSolutionError, TargetNotMetError
+from skyhaul_opt.heuristics.lns.search import DEFAULT_TIME_LIMIT_S
 from skyhaul_opt.instance import instance_from_document
 from skyhaul_opt.instance.random_instances import random_document
 from skyhaul_opt.methods import get_method
@@ -49,8 +62,12 @@ from skyhaul_opt.safe_output import atomic_write_text
 from skyhaul_opt.verifier import verify
 
 OUT = Path(__file__).resolve().parent / "results" / "heuristics"
-METHODS = ("two-step", "air-part", "maxcap", "steiner-mst", "min-drone")
+LNS = "lns"
+# lns right after two-step, on the same instance; the exhaustive search runs after lns
+METHODS = ("two-step", LNS, "air-part", "maxcap", "steiner-mst", "min-drone")
 EXHAUSTIVE = "two-step (exhaustive yaw search)"
+# issue 12: at most 30 s per 20-application instance with lns's default time limit
+LNS_TARGET_APPS, LNS_TARGET_S = 20, 30.0
 HEADER = [
     "gs_radios",
     "apps",
@@ -133,7 +150,9 @@ def _same(new, old, where: str) -> None:
 def run(sizes, counts, gs_radios, seed, demand, exhaustive_sizes=()):
     """Rows of ``HEADER``; two-step runs again with the exhaustive search at those sizes.
 
-    ``demand(size)`` is the ``(low, high)`` range of the demands (Mbps) at a size.
+    ``demand(size)`` is the ``(low, high)`` range of the demands (Mbps) at a size. The methods
+    run in the order of ``METHODS`` (lns right after two-step, with its default time limit);
+    the exhaustive search runs after lns.
     """
     rows = []
     series = str(gs_radios)
@@ -144,22 +163,36 @@ def run(sizes, counts, gs_radios, seed, demand, exhaustive_sizes=()):
                 rng, f"n{size}-{k}", size, 900.0, gs_radios=gs_radios, demand_mbps=demand(size)
             )
             instance = instance_from_document(document)
-            note = ""
+            notes, attempts = [], {}
             for name in METHODS:
                 target = get_method(name).default_target({})
-                attempt = _attempt(name, instance, target)
+                attempt = attempts[name] = _attempt(name, instance, target)
                 rows.append(_row(series, size, k, name, instance, target, attempt))
-                if name == "two-step" and size in exhaustive_sizes:
-                    old = _attempt(name, instance, target, yaw_search="exhaustive")
-                    where = f"gs {series}, {size} apps, instance {k} (seed {seed})"
-                    _same(attempt, old, where)
-                    rows.append(_row(series, size, k, EXHAUSTIVE, instance, target, old))
-                    note = (
-                        f" (two-step {attempt[0]:.2f} s cached, {old[0]:.2f} s exhaustive,"
-                        f" same result: {attempt[2]})"
+                if name == LNS:
+                    notes.append(
+                        f"two-step {_relays(attempts['two-step'])} relays in"
+                        f" {attempts['two-step'][0]:.2f} s, lns {_relays(attempt)} in"
+                        f" {attempt[0]:.2f} s ({attempt[2]})"
                     )
+                if name == LNS and size in exhaustive_sizes:
+                    cached = attempts["two-step"]
+                    old = _attempt("two-step", instance, target, yaw_search="exhaustive")
+                    where = f"gs {series}, {size} apps, instance {k} (seed {seed})"
+                    _same(cached, old, where)
+                    rows.append(_row(series, size, k, EXHAUSTIVE, instance, target, old))
+                    notes.append(
+                        f"two-step {cached[0]:.2f} s cached, {old[0]:.2f} s exhaustive,"
+                        f" same result: {cached[2]}"
+                    )
+            note = f" ({'; '.join(notes)})" if notes else ""
             print(f"gs {gs_radios}, {size} apps, instance {k}: done{note}", flush=True)
     return rows
+
+
+def _relays(attempt) -> str:
+    """The relays of an attempt's configuration, or ``-`` without one."""
+    out = attempt[1]
+    return "-" if out is None else str(out.configuration.relay_count)
 
 
 def shared_gs_demand(size: int) -> tuple[float, float]:
@@ -209,7 +242,7 @@ def _comparison(rows, series, sizes) -> list[str]:
         "### Two-step: cached vs exhaustive GS yaw search",
         "",
         "Measured side by side in one run: on each instance two-step ran with the cached search"
-        " (the default) and right after with the old exhaustive one (`yaw_search="
+        " (the default) and, after lns, with the old exhaustive one (`yaw_search="
         '"exhaustive"`); on every instance both returned the same result (relay count and'
         " configuration equal, also for the best configuration of a run that did not reach"
         " lambda 1; the script stops otherwise). Speed-up: the median over the instances of"
@@ -280,12 +313,123 @@ def _comparison(rows, series, sizes) -> list[str]:
     return [*lines, ""]
 
 
+def lns_comparison(rows: list[tuple], series: str, sizes: list[int]) -> list[str]:
+    """The report's section "lns vs two-step" of one series, per size, and issue 12's target.
+
+    Parameters
+    ----------
+    rows
+        Rows of ``HEADER`` (those of other series and methods are ignored).
+    series
+        The series (``gs_radios`` column) to report.
+    sizes
+        The sizes (applications) to report, in order.
+
+    Returns
+    -------
+    list[str]
+        Markdown lines: the section's heading, table and sentences, then a blank line.
+    """
+    pick = {(r[1], r[2], r[3]): r for r in rows if r[0] == series and r[3] in ("two-step", LNS)}
+    lines = [
+        "### lns vs two-step",
+        "",
+        f"Measured side by side in one run: on each instance lns ran right after two-step with"
+        f" its default time limit ({DEFAULT_TIME_LIMIT_S:g} s, counted from its start; its"
+        " two-step seed always runs to the end first, so a run can take longer). Medians and"
+        " relay totals are over the instances where both reached lambda 1; lns max s is its"
+        " longest run on any instance of"
+        " the size, whatever its outcome; saved: (two-step relays - lns relays) / two-step"
+        " relays, over those totals.",
+        "",
+        "| apps | instances | two-step median s | lns median s | lns max s |"
+        " two-step relays total | lns relays total | relays saved |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    rejected, checked = [], 0
+    for size in sizes:
+        pairs = [
+            (pick[(s, k, "two-step")], r)
+            for (s, k, m), r in pick.items()
+            if s == size and m == LNS and (s, k, "two-step") in pick
+        ]
+        if not pairs:
+            continue
+        both = [(two, lns) for two, lns in pairs if two[4] is not None and lns[4] is not None]
+        rejected += [lns for _, lns in both if not lns[6]]
+        checked += len(both)
+        count = str(len(pairs))
+        if len(both) < len(pairs):
+            outcomes = Counter(
+                f"two-step {two[9]}, lns {lns[9]}" for two, lns in pairs if (two, lns) not in both
+            )
+            count += (
+                f" ({len(both)} compared; "
+                + ", ".join(f"{n}: {what}" for what, n in sorted(outcomes.items()))
+                + ")"
+            )
+        longest = f"{max(lns[10] for _, lns in pairs):.3f}"
+        if not both:
+            lines.append(f"| {size} | {count} | - | - | {longest} | - | - | - |")
+            continue
+        two_total = sum(two[5] for two, _ in both)
+        lns_total = sum(lns[5] for _, lns in both)
+        saved = f"{100 * (two_total - lns_total) / two_total:.1f} %" if two_total else "-"
+        lines.append(
+            f"| {size} | {count} | {statistics.median(two[4] for two, _ in both):.3f} |"
+            f" {statistics.median(lns[4] for _, lns in both):.3f} | {longest} |"
+            f" {two_total} | {lns_total} | {saved} |"
+        )
+    lines += ["", _lns_target(pick, series), ""]
+    if rejected:
+        lines.append(
+            f"The verifier rejected {len(rejected)} of {checked} lns configurations at lambda 1: "
+            + ", ".join(f"{r[1]} apps, instance {r[2]}" for r in rejected)
+            + " (counted above as found; see the results CSV)."
+        )
+    else:
+        lines.append(
+            f"The verifier accepted every lns configuration at lambda 1 ({checked} of {checked})."
+        )
+    return [*lines, ""]
+
+
+def _lns_target(pick, series) -> str:
+    """Issue 12's target, measured: every 20-app instance within 30 s, with the maximum."""
+    runs = sorted(
+        (r for (s, _, m), r in pick.items() if s == LNS_TARGET_APPS and m == LNS),
+        key=lambda r: r[10],
+    )
+    target = (
+        f"Issue 12's target (at most {LNS_TARGET_S:g} s per {LNS_TARGET_APPS}-application"
+        " instance with the default time limit)"
+    )
+    if not runs:
+        return (
+            f"{target} is not measured in this series: the run has no"
+            f" {LNS_TARGET_APPS}-application instance."
+        )
+    longest = runs[-1]
+    over = [r for r in runs if r[10] > LNS_TARGET_S]
+    verdict = (
+        f"met in this series, measured: all {len(runs)} {LNS_TARGET_APPS}-application"
+        f" instances finished within {LNS_TARGET_S:g} s"
+        if not over
+        else f"not met in this series, measured: {len(over)} of {len(runs)}"
+        f" {LNS_TARGET_APPS}-application instances took longer than {LNS_TARGET_S:g} s"
+    )
+    return (
+        f"{target} is {verdict}; the longest lns run took {longest[10]:.2f} s"
+        f" (instance {longest[2]}, outcome: {longest[9]})."
+    )
+
+
 def report(rows, args, counts, exhaustive_sizes, elapsed) -> str:
     """The Markdown report."""
     per_size = ", ".join(f"{s} apps: {counts[s]}" for s in args.sizes)
     where = f"{_sizes(exhaustive_sizes)} apps (3-radio series only)" if exhaustive_sizes else "none"
     lines = [
-        "# Two-step and baselines: solve time by instance size",
+        "# Two-step, lns and baselines: solve time by instance size",
         "",
         f"- command: `{_command(args)}`",
         f"- {provenance()}",
@@ -296,9 +440,12 @@ def report(rows, args, counts, exhaustive_sizes, elapsed) -> str:
         " [10, 60] x 40 / apps Mbps: 10-60 Mbps at 40 apps and the same expected total demand,"
         " 1.4 Gbps, at every size, so that its sectors can carry every session)",
         "- time: wall time of the method alone (the verifier run afterwards is not counted);"
-        " median over the instances where the method found a configuration",
+        " median over the instances where the method found a configuration; lns ran right"
+        f" after two-step with its default time limit ({DEFAULT_TIME_LIMIT_S:g} s from its"
+        " start, after its two-step seed has run to the end)",
         "- infeasible: the method returned no configuration at the target; for the chain"
-        " methods (two-step, air-part, maxcap) this means it did not reach lambda 1 (they then"
+        " methods (two-step, lns, air-part, maxcap) this means it did not reach lambda 1 (they"
+        " then"
         " raise TargetNotMetError with a best configuration at a lower lambda, not counted"
         " here); the results CSV records each run's outcome and its wall time whatever the"
         " outcome",
@@ -352,6 +499,8 @@ def report(rows, args, counts, exhaustive_sizes, elapsed) -> str:
                 " (the paper bounds it by O(M (K^3 + N^3))).",
             ]
         lines.append("")
+        if any(r[0] == series and r[3] == LNS for r in rows):
+            lines += lns_comparison(rows, series, sizes)
         if any(r[0] == series and r[3] == EXHAUSTIVE for r in rows):
             lines += _comparison(rows, series, sizes)
     return "\n".join(lines)

@@ -48,7 +48,25 @@ def app_chain(working: Working, app: str) -> list[str] | None:
     return list(paths.pop()) if len(paths) == 1 else None
 
 
-def _routes_with_tail(working: Working, app: str, junction: str, tail: list[str]):
+def exclusive_tail(working: Working, app: str) -> tuple[list[str], int] | None:
+    """An application's chain from the GS and the index of its last shared node.
+
+    The junction is the node nearest the application that also carries other applications'
+    sessions (the GS, index 0, if none does): the relays beyond it carry only this
+    application's traffic. ``None`` when the application's sessions take different paths.
+    """
+    chain = app_chain(working, app)
+    if chain is None:
+        return None
+    mine = {s.id for s in working.instance.sessions if s.app == app}
+    junction = 0
+    for k, node in enumerate(chain[1:-1], start=1):
+        if not working.sessions_through(node) <= mine:
+            junction = k
+    return chain, junction
+
+
+def routes_with_tail(working: Working, app: str, junction: str, tail: list[str]):
     """The app's sessions routed GS -> ... -> ``junction`` -> ``tail`` -> app."""
     routes = {}
     for session in working.instance.sessions:
@@ -65,21 +83,16 @@ def _routes_with_tail(working: Working, app: str, junction: str, tail: list[str]
 def rechain(working: Working, app: str, target: float) -> Iterator[Working]:
     """Trials that rebuild ``app``'s chain behind its last shared node with fewer relays.
 
-    The junction is the node nearest the application that also carries other applications'
-    sessions (the GS if none does): the relays beyond it carry only this application's
+    Behind the junction (:func:`exclusive_tail`) the relays carry only this application's
     traffic, so their hops may be as long as ``safe_range(target * load)``. The first hop from
     the junction is tried at that length and at its current length (the junction's radio may
     be shared); both bend sides for zig-zag chains.
     """
     instance = working.instance
-    chain = app_chain(working, app)
-    if chain is None:
+    found = exclusive_tail(working, app)
+    if found is None:
         return
-    mine = {s.id for s in instance.sessions if s.app == app}
-    junction = 0
-    for k, node in enumerate(chain[1:-1], start=1):
-        if not working.sessions_through(node) <= mine:
-            junction = k
+    chain, junction = found
     start, old_tail = chain[junction], chain[junction + 1 : -1]
     if not old_tail:
         return
@@ -115,7 +128,7 @@ def _with_tail(
         point = make_room(point, placed, safety)
         placed = np.vstack([placed, point])
         tail.append(trial.add_relay(point))
-    trial.set_routes(_routes_with_tail(trial, app, junction, tail))
+    trial.set_routes(routes_with_tail(trial, app, junction, tail))
     nodes = [junction, *tail, app]
     for k, relay in enumerate(tail, start=1):
         before, here, after = (trial.position[nodes[k + d]] for d in (-1, 0, 1))

@@ -5,9 +5,12 @@ better result), rounds of moves run until a round changes nothing or the time li
 
 1. re-chain every application behind its last shared node with hops sized to its radios
    (:func:`.moves.rechain`);
-2. remove each relay in turn (:func:`.moves.remove_relay`), farthest from the GS first;
-3. merge any two relays (the contraction of the angular step on every pair, not only pairs
-   that carry different sessions).
+2. give two applications a shared trunk (:func:`.trunks.trunk_trials`), while one helps;
+3. remove each relay in turn (:func:`.moves.remove_relay`), farthest from the GS first;
+4. merge any two relays (the contraction of the angular step on every pair, not only pairs
+   that carry different sessions);
+5. only when 1-4 changed nothing: remove each relay again, its relay neighbours relocated
+   (continuous, :func:`.relocate.remove_and_relocate`), the costliest move.
 
 When the rounds change nothing, the large moves (if given) run on the best configuration of
 both seeds: each returns a verified configuration with fewer relays or ``None``, and after one
@@ -40,6 +43,8 @@ from skyhaul_opt.errors import NoSolutionError, SkyhaulError, TargetNotMetError
 from skyhaul_opt.heuristics.clock import STOPPED, RunClock
 from skyhaul_opt.heuristics.contraction import Contractor
 from skyhaul_opt.heuristics.lns.moves import rechain, remove_relay
+from skyhaul_opt.heuristics.lns.relocate import remove_and_relocate
+from skyhaul_opt.heuristics.lns.trunks import trunk_trials
 from skyhaul_opt.heuristics.two_step import solve_two_step
 from skyhaul_opt.heuristics.working import Working
 from skyhaul_opt.instance.model import Instance
@@ -66,7 +71,9 @@ class SearchStats:
 
     rounds: int = 0
     rechained: int = 0
+    trunks: int = 0
     removed: int = 0
+    relocated: int = 0
     merged: int = 0
     large: int = 0
     trials: int = 0
@@ -123,10 +130,26 @@ class LocalSearch:
         while not self.stats.stopped:
             before = len(working.relays)
             working = self._round(working)
+            if len(working.relays) == before:
+                working = self._relocations(working)
             self.stats.rounds += 1
             self.stats.history.append(len(working.relays))
             if len(working.relays) == before:
                 break
+        return working
+
+    def _relocations(self, working: Working) -> Working:
+        """Removals repaired by relocating the neighbours: the costlier move, once stuck."""
+        order = sorted(working.relays, key=lambda r: -float(np.hypot(*working.position[r])))
+        for relay in order:
+            if relay not in working.relays:
+                continue
+            if self._out_of_time(working):
+                return working
+            found = self._first_accepted(remove_and_relocate(working, relay, self.target), working)
+            if found is not None:
+                working = self._accepted("relocate", found)
+                self.stats.relocated += 1
         return working
 
     def run_large(self, working: Working, moves: Sequence[LargeMove]) -> Working:
@@ -158,6 +181,12 @@ class LocalSearch:
             if found is not None:
                 working = self._accepted("rechain", found)
                 self.stats.rechained += 1
+        while not self._out_of_time(working):
+            found = self._first_accepted(trunk_trials(working, self.target), working)
+            if found is None:
+                break
+            working = self._accepted("trunk", found)
+            self.stats.trunks += 1
         order = sorted(working.relays, key=lambda r: -float(np.hypot(*working.position[r])))
         for relay in order:
             if relay not in working.relays:
@@ -321,7 +350,9 @@ def solve_lns(
         seed=seed_name,
         rounds=stats.rounds,
         rechained=stats.rechained,
+        trunks=stats.trunks,
         removed=stats.removed,
+        relocated=stats.relocated,
         merged=stats.merged,
         large_moves=stats.large,
         trials=stats.trials,
