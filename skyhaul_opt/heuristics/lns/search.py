@@ -140,16 +140,30 @@ class LocalSearch:
 
     def _relocations(self, working: Working) -> Working:
         """Removals repaired by relocating the neighbours: the costlier move, once stuck."""
+
+        def trials(current: Working, relay: str) -> Iterable[Working]:
+            return remove_and_relocate(current, relay, self.target)
+
+        return self._each_relay(working, trials, "relocate", "relocated")
+
+    def _each_relay(
+        self,
+        working: Working,
+        trials: Callable[[Working, str], Iterable[Working]],
+        move: str,
+        counter: str,
+    ) -> Working:
+        """``trials`` on each relay in turn, farthest from the GS first; the first kept each."""
         order = sorted(working.relays, key=lambda r: -float(np.hypot(*working.position[r])))
         for relay in order:
             if relay not in working.relays:
                 continue
             if self._out_of_time(working):
                 return working
-            found = self._first_accepted(remove_and_relocate(working, relay, self.target), working)
+            found = self._first_accepted(trials(working, relay), working)
             if found is not None:
-                working = self._accepted("relocate", found)
-                self.stats.relocated += 1
+                working = self._accepted(move, found)
+                setattr(self.stats, counter, getattr(self.stats, counter) + 1)
         return working
 
     def run_large(self, working: Working, moves: Sequence[LargeMove]) -> Working:
@@ -187,16 +201,7 @@ class LocalSearch:
                 break
             working = self._accepted("trunk", found)
             self.stats.trunks += 1
-        order = sorted(working.relays, key=lambda r: -float(np.hypot(*working.position[r])))
-        for relay in order:
-            if relay not in working.relays:
-                continue
-            if self._out_of_time(working):
-                return working
-            found = self._first_accepted(remove_relay(working, relay), working)
-            if found is not None:
-                working = self._accepted("remove", found)
-                self.stats.removed += 1
+        working = self._each_relay(working, remove_relay, "remove", "removed")
         if self._out_of_time(working):
             return working
         sector = {a.id: 0 for a in self.instance.applications}
