@@ -163,12 +163,11 @@ def _steiner_mst(
 def _lns(
     instance: Instance, target_lambda: float, limits: WorkLimits = DEFAULT_LIMITS, **options
 ) -> SolverOutput:
-    from skyhaul_opt.formulations.milp_window import milp_window_move
+    from skyhaul_opt.formulations.milp_window import MilpWindows
     from skyhaul_opt.heuristics.lns.search import solve_lns
 
-    return solve_lns(
-        instance, target_lambda, limits=limits, large_moves=(milp_window_move,), **options
-    )
+    windows = MilpWindows(limits=limits)
+    return solve_lns(instance, target_lambda, limits=limits, large_moves=(windows,), **options)
 
 
 def _milp(

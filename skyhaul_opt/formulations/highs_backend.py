@@ -227,7 +227,15 @@ def solve_matrix_model(
     )
 
 
-def _trusted(model, values, status, objective, bound, gap, sign):
+def _trusted(
+    model: MatrixModel,
+    values: np.ndarray,
+    status: str,
+    objective: float,
+    bound: float | None,
+    gap: float | None,
+    sign: float,
+) -> tuple[str, float, float | None]:
     """Status, objective and gap that agree with the solution HiGHS returned.
 
     HiGHS can report an objective that is not its solution's (seen with a warm start that

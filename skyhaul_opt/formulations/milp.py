@@ -19,6 +19,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from skyhaul_opt.configuration.model import Configuration, SolverOutput
 from skyhaul_opt.errors import InputError, NoSolutionError
 from skyhaul_opt.formulations.decode import FormulationError, decode, warm_start
@@ -167,7 +169,7 @@ def solve_milp(
     target_lambda: float = 1.0,
     options: MilpOptions | None = None,
     discretization: Discretization | None = None,
-    session_nodes: list | None = None,
+    session_nodes: list[np.ndarray | None] | None = None,
 ) -> SolverOutput:
     """Solve DCR exactly on a discretization.
 

@@ -18,20 +18,26 @@ programming and local search methods to solve vehicle routing problems"; Pisinge
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import time
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from skyhaul_opt.configuration.model import Configuration
 from skyhaul_opt.errors import InputError, NoSolutionError
+from skyhaul_opt.formulations.decode import FormulationError
 from skyhaul_opt.formulations.highs_backend import SolverSettings
 from skyhaul_opt.formulations.milp import MilpOptions, solve_milp
 from skyhaul_opt.formulations.window_grid import Window, fixed_routes, window_discretization
 from skyhaul_opt.heuristics.clock import RunClock
 from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits
 
 # Windows narrower than this (m) are widened: a few lattice steps must fit in them.
 MIN_RADIUS_M = 40.0
+# No window starts with less time left than this (s): building and checking its model takes
+# time HiGHS's limit does not cover.
+MIN_WINDOW_S = 1.0
 
 
 @dataclass(frozen=True)
@@ -77,7 +83,9 @@ def relay_windows(configuration: Configuration, settings: WindowSettings) -> lis
     Returns
     -------
     list of Window
-        Centred on the centroid of each relay's ``settings.relays`` nearest relays.
+        Centred on the centroid of each relay's ``settings.relays`` nearest relays, out to
+        the farthest of them times ``1 + 1 / lattice_points`` (at least
+        :data:`MIN_RADIUS_M`).
     """
     points = np.array([[r.x, r.y] for r in configuration.relays], dtype=float).reshape(-1, 2)
     order = np.argsort(np.hypot(points[:, 0], points[:, 1]), kind="stable")
@@ -89,10 +97,10 @@ def relay_windows(configuration: Configuration, settings: WindowSettings) -> lis
         if key in seen:
             continue
         seen.add(key)
-        center = points[members].mean(axis=0)
-        reach = float(np.hypot(*(points[members] - center).T).max())
+        centre = points[members].mean(axis=0)
+        reach = float(np.hypot(*(points[members] - centre).T).max())
         radius = max(reach * (1 + 1 / settings.lattice_points), MIN_RADIUS_M)
-        found.append(Window((float(center[0]), float(center[1])), radius))
+        found.append(Window((float(centre[0]), float(centre[1])), radius))
     return found
 
 
@@ -103,6 +111,7 @@ def solve_window(
     target: float,
     settings: WindowSettings,
     seconds: float,
+    limits: WorkLimits = DEFAULT_LIMITS,
 ) -> Configuration | None:
     """The restricted MILP's configuration on one window, if it has fewer relays.
 
@@ -120,6 +129,8 @@ def solve_window(
         The window's lattice and yaws.
     seconds
         The MILP's time limit.
+    limits
+        Work limits on the window's tables (a window beyond them is skipped).
 
     Returns
     -------
@@ -134,7 +145,7 @@ def solve_window(
         yaw_count=settings.yaw_count,
     )
     options = MilpOptions(
-        settings=SolverSettings(time_limit=seconds, threads=1), seeds=(incumbent,)
+        settings=SolverSettings(time_limit=seconds, threads=1), seeds=(incumbent,), limits=limits
     )
     try:
         output = solve_milp(
@@ -150,6 +161,63 @@ def solve_window(
     if output.configuration.relay_count < incumbent.relay_count:
         return output.configuration
     return None
+
+
+@dataclass
+class MilpWindows:
+    """The MILP window move as a large move of the search, with its record.
+
+    Calling it returns the first window's configuration that removes a relay (see the
+    module), or ``None``. A window whose model the verifier contradicts
+    (:class:`~.decode.FormulationError`, a formulation bug) is skipped and counted, so that an
+    anytime run keeps its incumbent; the count is in the run's statistics.
+
+    Parameters
+    ----------
+    settings
+        The window parameters.
+    limits
+        Work limits on each window's tables.
+    """
+
+    settings: WindowSettings = field(default_factory=WindowSettings)
+    limits: WorkLimits = field(default=DEFAULT_LIMITS)
+    tried: int = 0
+    seconds: float = 0.0
+    disagreements: int = 0
+
+    def __call__(
+        self, instance: Instance, incumbent: Configuration, target: float, clock: RunClock
+    ) -> Configuration | None:
+        """The first improving window's configuration, or ``None`` (none, or time is up)."""
+        for window in relay_windows(incumbent, self.settings):
+            seconds = self.settings.seconds
+            if clock.deadline is not None:
+                seconds = min(seconds, clock.time_limit - clock.elapsed())
+            if clock.expired() or seconds < MIN_WINDOW_S:
+                return None
+            begin = time.perf_counter()
+            self.tried += 1
+            try:
+                found = solve_window(
+                    instance, incumbent, window, target, self.settings, seconds, self.limits
+                )
+            except FormulationError:
+                self.disagreements += 1
+                found = None
+            finally:
+                self.seconds += time.perf_counter() - begin
+            if found is not None:
+                return found
+        return None
+
+    def statistics(self) -> dict:
+        """Windows tried, seconds spent in them, and verifier disagreements (should be 0)."""
+        return {
+            "windows_tried": self.tried,
+            "window_seconds": self.seconds,
+            "window_disagreements": self.disagreements,
+        }
 
 
 def milp_window_move(
@@ -170,7 +238,8 @@ def milp_window_move(
     target
         The satisfaction every session keeps.
     clock
-        The search's time limit: no window starts after it, and none runs past it.
+        The search's time limit: no window starts after it or with less than
+        :data:`MIN_WINDOW_S` left, and HiGHS's limit never passes it.
     settings
         The window parameters (default :class:`WindowSettings`).
 
@@ -179,16 +248,4 @@ def milp_window_move(
     Configuration or None
         A verified configuration with fewer relays, or ``None`` when no window gives one.
     """
-    settings = settings or WindowSettings()
-    for window in relay_windows(incumbent, settings):
-        if clock.expired():
-            return None
-        seconds = settings.seconds
-        if clock.deadline is not None:
-            seconds = min(seconds, clock.time_limit - clock.elapsed())
-            if seconds <= 0:
-                return None
-        found = solve_window(instance, incumbent, window, target, settings, seconds)
-        if found is not None:
-            return found
-    return None
+    return MilpWindows(settings or WindowSettings())(instance, incumbent, target, clock)

@@ -42,18 +42,18 @@ class Window:
 
     Parameters
     ----------
-    center
+    centre
         The disc's centre ``(x, y)`` in metres.
     radius
         Its radius in metres.
     """
 
-    center: tuple[float, float]
+    centre: tuple[float, float]
     radius: float
 
     def contains(self, points: np.ndarray) -> np.ndarray:
         """Whether each point of ``points`` (shape ``(P, 2)``) is in the disc."""
-        gaps = np.hypot(*(np.asarray(points, dtype=float).reshape(-1, 2) - self.center).T)
+        gaps = np.hypot(*(np.asarray(points, dtype=float).reshape(-1, 2) - self.centre).T)
         return gaps <= self.radius + 1e-9
 
 
@@ -61,7 +61,7 @@ def _lattice(window: Window, step: float) -> np.ndarray:
     count = math.ceil(window.radius / step)
     steps = np.arange(-count, count + 1) * step
     x, y = np.meshgrid(steps, steps, indexing="ij")
-    points = np.column_stack([x.ravel(), y.ravel()]) + window.center
+    points = np.column_stack([x.ravel(), y.ravel()]) + window.centre
     return points[window.contains(points)]
 
 
@@ -70,7 +70,7 @@ def window_discretization(
     incumbent: Configuration,
     window: Window,
     step_m: float,
-    yaw_count: int = 6,
+    yaw_count: int = 4,
 ) -> Discretization:
     """The restricted grid of one window (see the module).
 
@@ -108,7 +108,7 @@ def window_discretization(
 
     layout = instance.relay_radios
     free = uniform_yaws(layout, yaw_count)
-    near = Window(window.center, 2 * window.radius).contains(fixed) if len(fixed) else []
+    near = Window(window.centre, 2 * window.radius).contains(fixed) if len(fixed) else []
     site_yaws = [free.copy() for _ in points]
     for relay, turns in zip(incumbent.relays, near, strict=True):
         base = free if turns else np.zeros(0)
@@ -117,7 +117,7 @@ def window_discretization(
     gs = instance.ground_station
     gs_yaws = uniform_yaws(gs, yaw_count)
     if not gs.unlimited:
-        turns = math.hypot(*window.center) <= 2 * window.radius
+        turns = math.hypot(*window.centre) <= 2 * window.radius
         gs_yaws = with_yaws(
             gs_yaws if turns else np.zeros(0), [incumbent.ground_station.yaw], gs.period
         )
@@ -137,7 +137,7 @@ def window_discretization(
         ),
         seed_count=1,
         notes=[
-            f"window centre ({window.center[0]:.1f}, {window.center[1]:.1f}) m, "
+            f"window centre ({window.centre[0]:.1f}, {window.centre[1]:.1f}) m, "
             f"radius {window.radius:.1f} m"
         ],
     )
@@ -170,7 +170,7 @@ def fixed_routes(
     first = 1 + len(apps) + len(grid.sites) - len(incumbent.relays)
     node_of.update({relay.id: first + j for j, relay in enumerate(incumbent.relays)})
     positions = incumbent.nodes
-    near = Window(window.center, 2 * window.radius)
+    near = Window(window.centre, 2 * window.radius)
     inside = np.concatenate([np.zeros(1 + len(apps), dtype=bool), near.contains(grid.sites)])
     found: list[np.ndarray | None] = []
     for session in instance.sessions:

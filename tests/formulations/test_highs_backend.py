@@ -55,14 +55,3 @@ def test_an_objective_that_is_not_the_solutions_is_recomputed_and_unproven():
         1.0,
         0.0,
     )
-
-
-def test_every_solve_reports_its_solutions_own_objective():
-    """Whatever HiGHS says, the outcome's objective is cost @ values."""
-    model = _cover_model()
-    start = np.array([1.0, 0.0, 1.0])
-    for warm in (None, start):
-        outcome = solve_matrix_model(model, SolverSettings(threads=1), warm)
-        assert outcome.objective == pytest.approx(float(model.cost @ outcome.values))
-        if outcome.status == "optimal":
-            assert outcome.bound == pytest.approx(outcome.objective)

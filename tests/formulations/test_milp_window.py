@@ -1,9 +1,10 @@
 """The MILP window move: never a worse incumbent, and real improvements where there is room.
 
 It proves that the restricted MILP returns either nothing or a verifier-feasible
-configuration with fewer relays (on random windows, hypothesis), that it finds the MILP's
-count on exp1-far from two-step's six relays, and that ``lns`` through the registry is never
-worse than without the move.
+configuration with fewer relays (on every window of the move and on random windows,
+hypothesis), that it finds the MILP's count on exp1-far from two-step's six relays, that a
+window where HiGHS misreports its objective no longer fails, and that ``lns`` through the
+registry is never worse than without the move.
 """
 
 from __future__ import annotations
@@ -61,6 +62,34 @@ def test_a_window_never_returns_a_worse_incumbent(name, u, v, radius):
         assert report.feasible, report.reasons
 
 
+@pytest.mark.parametrize("name", ["exp1-far", "small-a3-r2-02", "small-a4-r3-01"])
+def test_every_relay_window_is_no_worse_and_some_improve(name):
+    """Each window of the move: nothing, or verified with fewer relays; exp1-far improves."""
+    instance, incumbent = _seed(name)
+    improved = 0
+    for window in relay_windows(incumbent, WindowSettings()):
+        found = solve_window(instance, incumbent, window, 1.0, WindowSettings(), seconds=2.0)
+        if found is not None:
+            improved += 1
+            assert found.relay_count < incumbent.relay_count
+            assert verify(instance, found, target=1.0).feasible
+    if name == "exp1-far":
+        assert improved >= 1
+
+
+def test_a_window_where_highs_misreports_its_objective_still_solves():
+    """small-a1-r3-04, lns's one relay: HiGHS said objective 0 for the warm start of cost 1.
+
+    The run used to fail with FormulationError ("1 relays decoded, the model has 0"); with the
+    objective taken from the solution it returns nothing better, and no error.
+    """
+    instance = read_instance(ROOT / "instances" / "small" / "small-a1-r3-04.json")
+    incumbent = solve_lns(instance, 1.0).configuration
+    assert incumbent.relay_count == 1
+    (window, *_) = relay_windows(incumbent, WindowSettings())
+    assert solve_window(instance, incumbent, window, 1.0, WindowSettings(), seconds=5.0) is None
+
+
 def test_the_window_by_the_gs_finds_the_milps_count_on_exp1_far():
     """From two-step's 6 relays on exp1-far, the move reaches 2 (the full MILP's count)."""
     instance, incumbent = _seed("exp1-far")
@@ -74,13 +103,13 @@ def test_the_window_by_the_gs_finds_the_milps_count_on_exp1_far():
 
 
 def test_windows_start_by_the_gs_and_never_repeat_a_relay_set():
-    """One window per distinct set of k nearest relays, nearest the GS first."""
+    """One window per distinct set of k nearest relays; the first holds the GS's nearest."""
     _, incumbent = _seed("small-a4-r3-01")
     windows = relay_windows(incumbent, WindowSettings(relays=2))
-    centres = [np.hypot(*w.center) for w in windows]
+    nearest = min(incumbent.relays, key=lambda r: np.hypot(r.x, r.y))
     assert 1 <= len(windows) <= incumbent.relay_count
-    assert centres[0] == pytest.approx(min(centres), abs=100.0)
-    assert len({w.center for w in windows}) == len(windows)
+    assert windows[0].contains(np.array([[nearest.x, nearest.y]]))[0]
+    assert len({w.centre for w in windows}) == len(windows)
 
 
 def test_an_expired_clock_tries_no_window():

@@ -68,7 +68,7 @@ def test_far_relays_keep_only_their_yaw_and_near_ones_may_turn(incumbent):
     window = _window_at(configuration, 0, 60.0)
     grid = window_discretization(instance, configuration, window, step_m=20.0, yaw_count=4)
     count = len(configuration.relays)
-    near = Window(window.center, 2 * window.radius).contains(grid.sites[-count:])
+    near = Window(window.centre, 2 * window.radius).contains(grid.sites[-count:])
     sizes = [len(y) for y in grid.site_yaws[-count:]]
     assert any(near) and not all(near)
     for close, size in zip(near, sizes, strict=True):
@@ -76,27 +76,45 @@ def test_far_relays_keep_only_their_yaw_and_near_ones_may_turn(incumbent):
 
 
 def test_routes_away_from_the_window_are_fixed_to_their_paths(incumbent):
-    """A session with no node near the window may use only its incumbent path's nodes."""
+    """A session with no node near the window may use exactly its incumbent path's nodes.
+
+    The mask's nodes are checked by index: GS 0, applications in instance order, the
+    incumbent's relays after the lattice sites.
+    """
     instance, configuration = incumbent
     farthest = max(configuration.relays, key=lambda r: np.hypot(r.x, r.y))
     window = Window((farthest.x, farthest.y), 50.0)
     grid = window_discretization(instance, configuration, window, step_m=20.0)
     masks = fixed_routes(instance, configuration, window, grid)
-    first_site = 1 + len(instance.applications)
-    lattice = np.flatnonzero(~grid.seeded) + first_site
-    paths = {
-        s: {n for share in configuration.routes[s] for n in share.path}
-        for s in configuration.routes
-    }
+    apps = [a.id for a in instance.applications]
+    lattice = int((~grid.seeded).sum())
+    node = {"GS": 0, **{a: k for k, a in enumerate(apps, start=1)}}
+    node.update({r.id: 1 + len(apps) + lattice + j for j, r in enumerate(configuration.relays)})
+    window_sites = 1 + len(apps) + np.flatnonzero(Window(window.centre, 100.0).contains(grid.sites))
     free = fixed = 0
     for session, mask in zip(instance.sessions, masks, strict=True):
-        assert mask[0]  # the GS is on every path
-        if mask[lattice].any():
+        path = {n for share in configuration.routes[session.id] for n in share.path}
+        expected = {node[n] for n in path}
+        if mask[window_sites].all():
             free += 1
+            assert set(np.flatnonzero(mask)) == expected | set(window_sites.tolist())
         else:
             fixed += 1
-            assert mask.sum() == len(paths[session.id])
+            assert set(np.flatnonzero(mask)) == expected
     assert free and fixed
+
+
+def test_a_lattice_point_on_a_relay_is_dropped_and_relays_stay_last(incumbent):
+    """A lattice point within half a step of a relay goes; the relays keep the last indices."""
+    instance, configuration = incumbent
+    relay = configuration.relays[0]
+    window = Window((relay.x, relay.y), 60.0)  # the lattice has a point exactly on the relay
+    grid = window_discretization(instance, configuration, window, step_m=20.0)
+    lattice = grid.sites[~grid.seeded]
+    assert np.hypot(*(lattice - [relay.x, relay.y]).T).min() >= 10.0
+    assert grid.sites[-len(configuration.relays) :].tolist() == [
+        [r.x, r.y] for r in configuration.relays
+    ]
 
 
 def test_a_bad_lattice_step_is_refused(incumbent):

@@ -53,7 +53,20 @@ def exclusive_tail(working: Working, app: str) -> tuple[list[str], int] | None:
 
     The junction is the node nearest the application that also carries other applications'
     sessions (the GS, index 0, if none does): the relays beyond it carry only this
-    application's traffic. ``None`` when the application's sessions take different paths.
+    application's traffic.
+
+    Parameters
+    ----------
+    working
+        The configuration.
+    app
+        The application's id.
+
+    Returns
+    -------
+    tuple or None
+        The chain (node ids from the GS to the application) and the junction's index in it;
+        ``None`` when the application's sessions take different paths.
     """
     chain = app_chain(working, app)
     if chain is None:
@@ -66,8 +79,27 @@ def exclusive_tail(working: Working, app: str) -> tuple[list[str], int] | None:
     return chain, junction
 
 
-def routes_with_tail(working: Working, app: str, junction: str, tail: list[str]):
-    """The app's sessions routed GS -> ... -> ``junction`` -> ``tail`` -> app."""
+def routes_with_tail(
+    working: Working, app: str, junction: str, tail: list[str]
+) -> dict[str, list[str]]:
+    """The app's sessions routed GS -> ... -> ``junction`` -> ``tail`` -> app.
+
+    Parameters
+    ----------
+    working
+        The configuration (each session's current path runs through ``junction``).
+    app
+        The application's id.
+    junction
+        The node on its chain where the new tail starts.
+    tail
+        The relays after ``junction``, towards the application.
+
+    Returns
+    -------
+    dict
+        The new path of each of the application's sessions, in its own direction.
+    """
     routes = {}
     for session in working.instance.sessions:
         if session.app != app:

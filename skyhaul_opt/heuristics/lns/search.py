@@ -57,7 +57,11 @@ DEFAULT_TIME_LIMIT_S = 25.0
 
 
 class LargeMove(Protocol):
-    """A move that re-solves part of a configuration: fewer relays, verified, or ``None``."""
+    """A move that re-solves part of a configuration: fewer relays, or ``None``.
+
+    Its configuration must have one path per session; the search verifies it before keeping
+    it. A move with a ``statistics()`` method has its record copied into the run's statistics.
+    """
 
     def __call__(
         self, instance: Instance, incumbent: Configuration, target: float, clock: RunClock
@@ -111,6 +115,9 @@ class LocalSearch:
 
     def _first_accepted(self, trials: Iterable[Working], incumbent: Working) -> Working | None:
         for trial in trials:
+            if self.clock.expired():
+                self.stats.stopped = True
+                return None
             if self._accepts(trial, incumbent):
                 return trial
         return None
@@ -363,6 +370,9 @@ def solve_lns(
         trials=stats.trials,
         relays_by_round=stats.history,
     )
+    for move in large_moves:
+        if hasattr(move, "statistics"):
+            statistics.update(move.statistics())
     if clock.stopped:
         statistics["stopped"] = STOPPED
     output = SolverOutput(configuration, parameters, statistics)

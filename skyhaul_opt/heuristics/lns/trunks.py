@@ -69,7 +69,9 @@ def split_point(
     return np.asarray(best.x, dtype=float)
 
 
-def _segment(distance: float, first: float, other: float, delta: float, shortest: float):
+def _segment(
+    distance: float, first: float, other: float, delta: float, shortest: float
+) -> SizedChain | None:
     """The fewest sized hops over ``distance`` (``None``: none reach)."""
     if distance <= 0:
         return None
@@ -149,7 +151,18 @@ def trunk_trials(working: Working, target: float) -> Iterator[Working]:
                     yield _with_trunk(working, (a, b), junction, old, split, plan[2], delta, side)
 
 
-def _plan(origin, split, pa, pb, first, trunk, owns, branch_first, delta, shortest):
+def _plan(
+    origin: np.ndarray,
+    split: np.ndarray,
+    pa: np.ndarray,
+    pb: np.ndarray,
+    first: float,
+    trunk: float,
+    owns: tuple[float, float],
+    branch_first: float,
+    delta: float,
+    shortest: float,
+) -> tuple[int, tuple, list[SizedChain]] | None:
     """(relays, key, segments) of a trunk and two branches, or ``None`` if one cannot reach."""
     segments = [_segment(float(np.hypot(*(split - origin))), first, trunk, delta, shortest)]
     for end, own in zip((pa, pb), owns, strict=True):

@@ -168,8 +168,8 @@ def test_command_line_solves_and_refuses_foreign_options(tmp_path):
 def test_a_large_move_is_kept_only_when_the_verifier_accepts_it():
     """A large move's configuration with fewer relays but broken routes is refused.
 
-    The search verifies what a large move returns (it never trusts the move), calls it again
-    after one that helps, and stops when it returns ``None``.
+    The search verifies what a large move returns (it never trusts the move) and stops when
+    the move's offer is refused.
     """
     instance = read_instance(PAPER / "exp1-far.json")
     seed = solve_two_step(instance, 1.0).configuration

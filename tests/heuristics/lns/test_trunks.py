@@ -89,7 +89,7 @@ def test_lns_shares_a_trunk_on_close_bearings_with_an_unlimited_gs(spread):
     seed = solve_two_step(instance, 1.0).configuration
     output = solve_lns(instance, 1.0)
     assert output.statistics["trunks"] >= 1
-    assert output.configuration.relay_count < seed.relay_count
+    assert seed.relay_count == 6 and output.configuration.relay_count <= 5
     assert verify(instance, output.configuration, target=1.0).feasible
     app_of = {s.id: s.app for s in instance.sessions}
     routes = output.configuration.routes
