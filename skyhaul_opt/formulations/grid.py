@@ -134,11 +134,25 @@ def _polar_points(params: GridParameters, radius: float) -> np.ndarray:
 
 
 def _square_points(params: GridParameters, radius: float) -> np.ndarray:
-    count = math.ceil(radius / params.square_step_m)
-    steps = np.arange(-count, count + 1) * params.square_step_m  # the GS is a lattice point
+    return square_lattice(params.square_step_m, radius)
+
+
+def square_lattice(step: float, radius: float) -> np.ndarray:
+    """The points of a square lattice of spacing ``step`` (one at the origin) within ``radius``."""
+    count = math.ceil(radius / step)
+    steps = np.arange(-count, count + 1) * step
     x, y = np.meshgrid(steps, steps, indexing="ij")
     points = np.column_stack([x.ravel(), y.ravel()])
     return points[np.hypot(points[:, 0], points[:, 1]) <= radius + 1e-9]
+
+
+def clear_of_terminals(instance: Instance, points: np.ndarray) -> np.ndarray:
+    """The points at least the safety distance from the GS and from every application."""
+    others = np.vstack([[0.0, 0.0], instance.app_positions])
+    if not len(points):
+        return points
+    gaps = np.hypot(*(points[:, None, :] - others[None, :, :]).transpose(2, 0, 1))
+    return points[(gaps >= instance.flight.safety_distance).all(axis=1)]
 
 
 def _segment_points(params: GridParameters, apps: np.ndarray) -> np.ndarray:
@@ -209,11 +223,7 @@ def discretize(
     if params.corridor_m is not None and len(points):
         points = points[distance_to_segments(points, apps) <= params.corridor_m + 1e-9]
 
-    safety = instance.flight.safety_distance
-    others = np.vstack([[0.0, 0.0], apps])
-    if len(points):
-        gaps = np.hypot(*(points[:, None, :] - others[None, :, :]).transpose(2, 0, 1))
-        points = points[(gaps >= safety).all(axis=1)]
+    points = clear_of_terminals(instance, points)
 
     seed_sites, seed_yaws, gs_seed_yaws = [], [], []
     for seed in seeds:

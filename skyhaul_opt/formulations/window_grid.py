@@ -30,6 +30,8 @@ from skyhaul_opt.configuration.model import Configuration
 from skyhaul_opt.formulations.grid import (
     Discretization,
     GridParameters,
+    clear_of_terminals,
+    square_lattice,
     uniform_yaws,
     with_yaws,
 )
@@ -55,14 +57,6 @@ class Window:
         """Whether each point of ``points`` (shape ``(P, 2)``) is in the disc."""
         gaps = np.hypot(*(np.asarray(points, dtype=float).reshape(-1, 2) - self.centre).T)
         return gaps <= self.radius + 1e-9
-
-
-def _lattice(window: Window, step: float) -> np.ndarray:
-    count = math.ceil(window.radius / step)
-    steps = np.arange(-count, count + 1) * step
-    x, y = np.meshgrid(steps, steps, indexing="ij")
-    points = np.column_stack([x.ravel(), y.ravel()]) + window.centre
-    return points[window.contains(points)]
 
 
 def window_discretization(
@@ -94,13 +88,8 @@ def window_discretization(
     """
     if not (math.isfinite(step_m) and step_m > 0):
         raise ValueError(f"step_m must be a finite number > 0, got {step_m}")
-    safety = instance.flight.safety_distance
     fixed = np.array([[r.x, r.y] for r in incumbent.relays], dtype=float).reshape(-1, 2)
-    points = _lattice(window, step_m)
-    others = np.vstack([[0.0, 0.0], instance.app_positions])
-    if len(points):
-        gaps = np.hypot(*(points[:, None, :] - others[None, :, :]).transpose(2, 0, 1))
-        points = points[(gaps >= safety).all(axis=1)]
+    points = clear_of_terminals(instance, square_lattice(step_m, window.radius) + window.centre)
     if len(points) and len(fixed):
         # a lattice point on top of a relay adds nothing the relay's own site does not give
         gaps = np.hypot(*(points[:, None, :] - fixed[None, :, :]).transpose(2, 0, 1))

@@ -17,7 +17,7 @@ verifier accepts it, so every configuration it holds is verified.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import numpy as np
 
@@ -148,23 +148,41 @@ def rechain(working: Working, app: str, target: float) -> Iterator[Working]:
             yield _with_tail(working, app, start, set(old_tail), points)
 
 
+def relay_placer(trial: Working, old: set[str]) -> Callable[[np.ndarray], str]:
+    """A function that adds a relay near a point, the safety distance from every UAV kept.
+
+    UAVs of ``old`` (about to be replaced) do not count; each relay placed counts for the next.
+    """
+    placed = np.array([p for n, p in trial.position.items() if n not in old]).reshape(-1, 2)
+    safety = trial.instance.flight.safety_distance
+
+    def place(point: np.ndarray) -> str:
+        nonlocal placed
+        point = make_room(point, placed, safety)
+        placed = np.vstack([placed, point])
+        return trial.add_relay(point)
+
+    return place
+
+
+def yaw_chain(trial: Working, nodes: list[str], skip: frozenset[str] = frozenset()) -> None:
+    """Give each interior relay of the path ``nodes`` its chain yaw between its neighbours."""
+    for k in range(1, len(nodes) - 1):
+        if nodes[k] in skip:
+            continue
+        before, here, after = (trial.position[nodes[k + d]] for d in (-1, 0, 1))
+        trial.yaw[nodes[k]] = chain_yaw_between(trial.instance.relay_radios, before, here, after)
+
+
 def _with_tail(
     working: Working, app: str, junction: str, old: set[str], points: np.ndarray
 ) -> Working:
     """A trial whose relays ``old`` behind ``junction`` give way to new ones at ``points``."""
     trial = working.copy()
-    placed = np.array([p for n, p in trial.position.items() if n not in old]).reshape(-1, 2)
-    safety = trial.instance.flight.safety_distance
-    tail = []
-    for point in points:
-        point = make_room(point, placed, safety)
-        placed = np.vstack([placed, point])
-        tail.append(trial.add_relay(point))
+    place = relay_placer(trial, old)
+    tail = [place(point) for point in points]
     trial.set_routes(routes_with_tail(trial, app, junction, tail))
-    nodes = [junction, *tail, app]
-    for k, relay in enumerate(tail, start=1):
-        before, here, after = (trial.position[nodes[k + d]] for d in (-1, 0, 1))
-        trial.yaw[relay] = chain_yaw_between(trial.instance.relay_radios, before, here, after)
+    yaw_chain(trial, [junction, *tail, app])
     return settle(trial, [junction] if junction != GS_ID else [])
 
 

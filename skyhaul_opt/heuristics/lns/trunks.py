@@ -29,11 +29,16 @@ from collections.abc import Iterator
 import numpy as np
 from scipy.optimize import minimize
 
-from skyhaul_opt.heuristics.lns.moves import exclusive_tail, routes_with_tail, settle
+from skyhaul_opt.heuristics.lns.moves import (
+    exclusive_tail,
+    relay_placer,
+    routes_with_tail,
+    settle,
+    yaw_chain,
+)
 from skyhaul_opt.heuristics.lns.sized_chain import SizedChain, fewest_hops, sized_chain_points
-from skyhaul_opt.heuristics.spacing import make_room
 from skyhaul_opt.heuristics.working import Working
-from skyhaul_opt.heuristics.zigzag import chain_yaw_between, half_turn
+from skyhaul_opt.heuristics.zigzag import half_turn
 from skyhaul_opt.instance.model import GS_ID
 from skyhaul_opt.margins import safe_range
 
@@ -187,15 +192,7 @@ def _with_trunk(
 ) -> Working:
     """The trial with ``old`` replaced by the trunk, the split relay and the two branches."""
     trial = working.copy()
-    safety = trial.instance.flight.safety_distance
-    placed = np.array([p for n, p in trial.position.items() if n not in old]).reshape(-1, 2)
-
-    def place(point: np.ndarray) -> str:
-        nonlocal placed
-        point = make_room(point, placed, safety)
-        placed = np.vstack([placed, point])
-        return trial.add_relay(point)
-
+    place = relay_placer(trial, old)
     origin = trial.position[junction]
     trunk = [place(p) for p in sized_chain_points(origin, split, segments[0], delta, side)]
     centre = place(split)
@@ -210,11 +207,5 @@ def _with_trunk(
         routes.update(routes_with_tail(trial, app, junction, [*trunk, centre, *branch]))
     trial.set_routes(routes)
     for app, branch in zip(apps, branches, strict=True):
-        nodes = [junction, *trunk, centre, *branch, app]
-        for k in range(1, len(nodes) - 1):
-            relay = nodes[k]
-            if relay == centre:
-                continue
-            before, here, after = (trial.position[nodes[k + d]] for d in (-1, 0, 1))
-            trial.yaw[relay] = chain_yaw_between(trial.instance.relay_radios, before, here, after)
+        yaw_chain(trial, [junction, *trunk, centre, *branch, app], skip=frozenset({centre}))
     return settle(trial, [centre, *([junction] if junction != GS_ID else [])])
