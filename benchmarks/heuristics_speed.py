@@ -55,11 +55,13 @@ from _common import provenance, write_csv
 
 from skyhaul_opt.errors import NoSolutionError, TargetNotMetError
 from skyhaul_opt.heuristics.lns.search import DEFAULT_TIME_LIMIT_S
+from skyhaul_opt.heuristics.two_step import solve_two_step
 from skyhaul_opt.instance import instance_from_document
 from skyhaul_opt.instance.random_instances import random_document
-from skyhaul_opt.methods import get_method
+from skyhaul_opt.methods import Hooks, get_method
 from skyhaul_opt.safe_output import atomic_write_text
 from skyhaul_opt.verifier import verify
+from skyhaul_opt.workload import DEFAULT_LIMITS
 
 OUT = Path(__file__).resolve().parent / "results" / "heuristics"
 LNS = "lns"
@@ -92,12 +94,19 @@ class SearchMismatchError(RuntimeError):
     """The cached and the exhaustive GS yaw search returned different results."""
 
 
-def _attempt(name, instance, target, **options):
-    """(seconds, output, outcome): ``output`` is the best configuration's, or ``None``."""
+def _attempt(name, instance, target, yaw_search=None):
+    """(seconds, output, outcome): ``output`` is the best configuration's, or ``None``.
+
+    The method runs with its default parameters; ``yaw_search="exhaustive"`` runs two-step
+    with the old exhaustive GS yaw search (a benchmark knob, not a parameter of the method).
+    """
     method = get_method(name)
     begin = time.perf_counter()
     try:
-        out = method.run(instance, target, **options)
+        if yaw_search is not None:
+            out = solve_two_step(instance, target, yaw_search=yaw_search)
+        else:
+            out = method.run(instance, target, method.params(), DEFAULT_LIMITS, Hooks())
     except TargetNotMetError as error:
         return time.perf_counter() - begin, error.output, NOT_MET
     except NoSolutionError:
@@ -165,7 +174,7 @@ def run(sizes, counts, gs_radios, seed, demand, exhaustive_sizes=()):
             instance = instance_from_document(document)
             notes, attempts = [], {}
             for name in METHODS:
-                target = get_method(name).default_target({})
+                target = get_method(name).default_target(get_method(name).params())
                 attempt = attempts[name] = _attempt(name, instance, target)
                 rows.append(_row(series, size, k, name, instance, target, attempt))
                 if name == LNS:

@@ -1,6 +1,6 @@
 """Benchmark: relays of ``lns`` against two-step on the committed suites, side by side.
 
-For every sampled instance both methods run through :func:`skyhaul_opt.solve.solve` (so both
+For every sampled instance both methods run through :func:`skyhaul_opt.solve` (so both
 configurations are verified) at target ``lambda = 1``; where two-step does not reach it, both
 are compared at what they reach (``lns`` improves two-step's best configuration at the level
 two-step reached, so the two are compared at the same level). Each row records relays, the
@@ -44,11 +44,10 @@ from pathlib import Path
 
 from _common import provenance, write_csv
 
+from skyhaul_opt import solve
 from skyhaul_opt.bounds import chain_lower_bound
-from skyhaul_opt.errors import NoSolutionError, TargetNotMetError
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.safe_output import atomic_write_text
-from skyhaul_opt.solve import solve
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results" / "lns"
@@ -132,18 +131,14 @@ def _committed_two_step(suite: str) -> dict[str, tuple[int | None, bool, float |
 def _run_method(instance, method: str) -> tuple[int | None, float, bool, float, dict]:
     """Relays, level, target met, seconds and statistics of one verified solve."""
     begin = time.perf_counter()
-    try:
-        solution, _ = solve(instance, method, 1.0)
-        relays, level, met = solution.configuration.relay_count, 1.0, True
-        statistics = solution.statistics
-    except TargetNotMetError as error:
-        output = error.output
-        relays = output.configuration.relay_count
-        level, met = float(output.statistics["reached_target"]), False
-        statistics = output.statistics
-    except NoSolutionError:
-        relays, level, met, statistics = None, 0.0, False, {}
-    return relays, level, met, time.perf_counter() - begin, statistics
+    result = solve(instance, method, 1.0)
+    seconds = time.perf_counter() - begin
+    if result.solution is None:
+        return None, 0.0, False, seconds, {}
+    statistics = result.solution.statistics
+    # below the target, the configuration is built for the level reached
+    level = 1.0 if result.feasible else float(statistics["reached_target"])
+    return result.relays, level, result.feasible, seconds, statistics
 
 
 def _run(task: tuple[str, str, str]) -> list[list]:
@@ -232,9 +227,9 @@ def _seed_check(rows) -> list[str]:
 def report(rows, args, elapsed, resumed: bool = False) -> str:
     """The markdown report."""
     how = (
-        "- lns through `skyhaul_opt.solve.solve` (every configuration verified) at target lambda 1"
+        "- lns through `skyhaul_opt.solve` (every configuration verified) at target lambda 1"
         if args.two_step == "committed"
-        else "- both methods through `skyhaul_opt.solve.solve` (every configuration verified)"
+        else "- both methods through `skyhaul_opt.solve` (every configuration verified)"
         " at target lambda 1"
     )
     lines = [

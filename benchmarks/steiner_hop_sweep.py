@@ -20,10 +20,10 @@ from pathlib import Path
 
 from _common import provenance, write_csv
 
+from skyhaul_opt import solve
 from skyhaul_opt.errors import SkyhaulError
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.safe_output import atomic_write_text
-from skyhaul_opt.solve import solve
 from skyhaul_opt.suites import read_suite
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -41,21 +41,14 @@ def main() -> int:
         for hop in HOPS:
             for path in chosen:
                 instance = read_instance(path)
-                options = {} if hop is None else {"max_hop_m": hop}
                 try:
-                    solution, report = solve(instance, "steiner-mst", None, options)
-                except SkyhaulError:
+                    result = solve(instance, "steiner-mst", None, max_hop_m=hop)
+                except SkyhaulError:  # refused (a work limit)
+                    result = None
+                if result is None or result.report is None:
                     rows.append((size, hop, path.stem, None, None))
                     continue
-                rows.append(
-                    (
-                        size,
-                        hop,
-                        path.stem,
-                        solution.configuration.relay_count,
-                        report.traffic_satisfaction,
-                    )
-                )
+                rows.append((size, hop, path.stem, result.relays, result.satisfaction))
             print(f"{size} apps, hop {hop}: done", flush=True)
     lines = [
         "# Steiner-MST against its maximum hop length (paradise, 20 instances per size)",

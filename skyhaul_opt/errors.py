@@ -58,13 +58,20 @@ class NoSolutionError(SkyhaulError):
     exit_code = 3
 
 
+class ProvenInfeasibleError(NoSolutionError):
+    """A solver proved that no configuration it can build meets the target (MILP: on its grid).
+
+    Exit code 3 like :class:`NoSolutionError`.
+    """
+
+
 class TargetNotMetError(NoSolutionError):
     """A solver reached a lower ``lambda`` than the target: its best configuration comes along.
 
     Exit code 3 like :class:`NoSolutionError` (the target is not met), but the caller gets the
     best configuration found: ``output`` (a
     :class:`~skyhaul_opt.configuration.model.SolverOutput`) from the solver, and, once
-    :func:`skyhaul_opt.solve.solve` has verified it, ``solution`` and ``report``.
+    :func:`skyhaul_opt.solve` has verified it, ``solution`` and ``report``.
 
     Parameters
     ----------

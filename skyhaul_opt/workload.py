@@ -82,7 +82,7 @@ class WorkLimits:
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
-        """The option names (keyword arguments of :func:`skyhaul_opt.solve.solve`'s options)."""
+        """The option names (keyword arguments of :func:`skyhaul_opt.solve`)."""
         return tuple(item.name for item in fields(cls))
 
     @classmethod

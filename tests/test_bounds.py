@@ -13,12 +13,12 @@ import pytest
 from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
+from skyhaul_opt import solve
 from skyhaul_opt.bounds import best_link_capacity, chain_lower_bound, gs_capacity_bound
 from skyhaul_opt.capacity.profile import RadioProfile
 from skyhaul_opt.errors import SkyhaulError
 from skyhaul_opt.instance import instance_from_document
 from skyhaul_opt.instance.random_instances import random_document
-from skyhaul_opt.solve import solve
 
 
 def _one_app(radius: float, demand: float) -> dict:
@@ -63,9 +63,12 @@ def test_the_bound_is_never_above_a_verified_configuration(seed):
     checked = 0
     for method in ("two-step", "air-part", "maxcap"):
         try:
-            solution, report = solve(instance, method, target_lambda=1.0)
-        except SkyhaulError:
+            result = solve(instance, method, target_lambda=1.0)
+        except SkyhaulError:  # refused before any work
             continue
+        if not result.feasible:  # nothing verified at lambda = 1
+            continue
+        solution, report = result.solution, result.report
         assert report.feasible
         assert solution.configuration.relay_count >= bound, method
         checked += 1
@@ -109,8 +112,9 @@ def test_one_gs_radio_shared_by_two_sessions_of_700_mbps():
         "lambda <= 0.7143 (1 GS radio x 1000 Mbps best first hop / 1400 Mbps total demand)"
     )
     assert bound.proves_unreachable(1.0)
-    _, report = solve(instance, "min-drone")
-    assert report.lam == pytest.approx(bound.lam, abs=1e-9)
+    result = solve(instance, "min-drone")
+    assert result.feasible, result.message
+    assert result.lam == pytest.approx(bound.lam, abs=1e-9)
 
 
 def test_an_unlimited_gs_leaves_only_the_applications():
@@ -238,11 +242,14 @@ def test_no_verified_configuration_beats_the_gs_capacity_bound(
         ("two-step", 0.0, {"budget": budget, "time_limit": 1.0}),
         ("maxcap", min(1.0, 0.5 * bound.lam), {}),
     ]
-    for method, target, options in runs:
+    for method, target, keywords in runs:
         try:
-            _, report = solve(instance, method, target, options)
-        except SkyhaulError:
+            result = solve(instance, method, target, **keywords)
+        except SkyhaulError:  # refused before any work
             continue
+        if not result.feasible:  # nothing verified at the target
+            continue
+        report = result.report
         assert report.feasible
         assert report.lam <= bound.lam + 1e-9, (method, report.lam, bound.describe())
         assert not bound.proves_unreachable(report.lam)

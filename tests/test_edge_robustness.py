@@ -1,7 +1,7 @@
 """No reported configuration changes verdict under tiny perturbations (issue 10.8, hypothesis).
 
 Random small instances (skyhaul_opt.instance.random_instances) are solved by every heuristic
-through ``skyhaul_opt.solve.solve`` (which verifies); every yaw is then turned by +-1e-6 deg
+through ``skyhaul_opt.solve`` (which verifies); every yaw is then turned by +-1e-6 deg
 and every relay and the GS moved by 1e-6 m in a random direction, and the verifier must give
 the same verdict and the same ``lambda`` (to 1e-6). Before the shared tie rule and the solver
 margins (skyhaul_opt.margins) such perturbations flipped sector ties, dropped links whose raw
@@ -18,11 +18,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from skyhaul_opt import MilpParams, solve
 from skyhaul_opt.configuration.model import Configuration, NodePose
 from skyhaul_opt.errors import SkyhaulError
 from skyhaul_opt.instance import instance_from_document
 from skyhaul_opt.instance.random_instances import random_document
-from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier import verify
 
 YAW_DEG = 1e-6
@@ -79,9 +79,12 @@ def test_reported_configurations_keep_their_verdict_under_perturbation(
     rng = np.random.default_rng(seed)
     for method in METHODS:
         try:
-            solution, report = solve(instance, method)
+            result = solve(instance, method)
         except SkyhaulError:
-            continue  # nothing reported, nothing to perturb
+            continue  # refused: nothing reported, nothing to perturb
+        if not result.feasible:
+            continue  # nothing reported at the target, nothing to perturb
+        solution, report = result.solution, result.report
         for _ in range(3):
             moved = verify(instance, perturbed(solution.configuration, rng), target=report.target)
             assert moved.feasible == report.feasible, (method, moved.reasons)
@@ -89,18 +92,17 @@ def test_reported_configurations_keep_their_verdict_under_perturbation(
 
 
 def test_the_milp_on_a_coarse_grid_keeps_its_verdict_under_perturbation():
-    """The MILP (tiny coarse grid, seeded by the heuristics) reports no edge configuration."""
+    """The MILP (tiny coarse grid, no seeds) reports no edge configuration."""
     instance = instance_of(5, 2, 420.0, 3, 3)
     from skyhaul_opt.formulations.grid import GridParameters
 
     # 30 deg sites and GS yaws in 30 deg steps: many neighbours exactly on sector boundaries,
     # whose combos the tables must not offer
     grid = GridParameters(ring_step_m=100.0, angle_step_deg=30.0, segment_step_m=100.0, yaw_count=4)
-    options = {"grid": grid}
-    try:
-        solution, report = solve(instance, "milp", options=options)
-    except SkyhaulError as error:
-        pytest.skip(f"milp: {error}")
+    result = solve(instance, "milp", params=MilpParams(grid=grid), auto_seed=False)
+    if not result.feasible:
+        pytest.skip(f"milp: {result.message}")
+    solution, report = result.solution, result.report
     rng = np.random.default_rng(0)
     for _ in range(5):
         moved = verify(instance, perturbed(solution.configuration, rng), target=report.target)

@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import pytest
 
+from skyhaul_opt import MilpParams, solve
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.formulations.grid import GridParameters
 from skyhaul_opt.instance import instance_from_document
-from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier import verify
 
 CHAIN_METHODS = ("two-step", "air-part", "maxcap", "steiner-mst")
@@ -38,7 +38,7 @@ def _instance(b_position=(0.0, 170.0)):
 def test_chain_methods_refuse_one_radio_relays_with_one_line(method):
     """The refusal names the field and the methods that can take the instance, exit 2."""
     with pytest.raises(InputError) as caught:
-        solve(_instance(), method, options={"budget": 2} if method == "air-part" else None)
+        solve(_instance(), method, **({"budget": 2} if method == "air-part" else {}))
     assert str(caught.value) == (
         f"<document>: relays.radios: {method} needs relays with at least 2 radios;"
         " use --method milp or min-drone"
@@ -50,7 +50,9 @@ def test_the_milp_serves_a_session_through_a_one_radio_relay():
     """The MILP finds a verified configuration whose relay time-shares its single radio."""
     instance = _instance()
     grid = GridParameters(ring_step_m=50, angle_step_deg=15, yaw_count=6, corridor_m=60)
-    solution, report = solve(instance, "milp", options={"grid": grid})
+    result = solve(instance, "milp", params=MilpParams(grid=grid), auto_seed=False)
+    assert result.feasible, result.message
+    solution, report = result.solution, result.report
     assert solution.configuration.relay_count == 1
     assert report.feasible and report.lam == pytest.approx(1.0)
     assert verify(instance, solution.configuration, target=1.0).feasible
@@ -58,8 +60,9 @@ def test_the_milp_serves_a_session_through_a_one_radio_relay():
 
 def test_min_drone_takes_one_radio_relays_it_does_not_use():
     """min-drone places no relay, so the relay layout does not matter to it."""
-    solution, _ = solve(_instance(b_position=(150.0, 25.0)), "min-drone")
-    assert solution.configuration.relay_count == 0
+    result = solve(_instance(b_position=(150.0, 25.0)), "min-drone")
+    assert result.feasible, result.message
+    assert result.configuration.relay_count == 0
 
 
 @pytest.mark.parametrize("method", CHAIN_METHODS)

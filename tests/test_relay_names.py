@@ -9,10 +9,10 @@ from __future__ import annotations
 
 import pytest
 
+from skyhaul_opt import MilpParams, MilpSteinerParams, solve
 from skyhaul_opt.configuration import Configuration, NodePose
 from skyhaul_opt.formulations.grid import GridParameters
 from skyhaul_opt.instance import instance_from_document
-from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier import verify
 
 NAME_SETS = [("R1", "R2"), ("RR1", "r1"), ("r2", "R3"), ("gs", "GS1")]
@@ -38,7 +38,9 @@ def _instance(ids: tuple[str, str], radius: float = 500.0):
     )
 
 
-def _check(instance, solution, report):
+def _check(instance, result):
+    assert result.feasible, result.message
+    solution, report = result.solution, result.report
     relays = {r.id for r in solution.configuration.relays}
     apps = {a.id.casefold() for a in instance.applications}
     assert report.feasible
@@ -60,34 +62,37 @@ def _check(instance, solution, report):
 def test_every_relay_method_solves_with_relay_like_application_ids(method, ids):
     """The relays get ids no application has, and the verifier accepts the solution."""
     instance = _instance(ids)
-    options = {"grid": GRID} if method == "milp-steiner" else {}
-    solution, report = solve(instance, method, options=options)
-    assert solution.configuration.relay_count >= 1
-    _check(instance, solution, report)
+    params = MilpSteinerParams(grid=GRID) if method == "milp-steiner" else None
+    result = solve(instance, method, params=params)
+    _check(instance, result)
+    assert result.configuration.relay_count >= 1
 
 
 @pytest.mark.parametrize("ids", NAME_SETS)
 def test_the_milp_decodes_relay_ids_apart_from_application_ids(ids):
     """The MILP (seeded with two-step's configuration) decodes relays with fresh ids."""
     instance = _instance(ids)
-    seed = solve(instance, "two-step")[0].configuration
-    solution, report = solve(instance, "milp", options={"grid": GRID, "seeds": (seed,)})
-    assert solution.configuration.relay_count >= 1
-    _check(instance, solution, report)
+    two_step = solve(instance, "two-step")
+    two_step.raise_for_status()
+    seed = two_step.configuration
+    result = solve(instance, "milp", params=MilpParams(grid=GRID), seeds=(seed,), auto_seed=False)
+    _check(instance, result)
+    assert result.configuration.relay_count >= 1
 
 
 @pytest.mark.parametrize("ids", NAME_SETS)
 def test_min_drone_solves_with_relay_like_application_ids(ids):
     """Without relays nothing is generated; applications named R1 or gs are plain nodes."""
     instance = _instance(ids, radius=200.0)
-    solution, report = solve(instance, "min-drone")
-    _check(instance, solution, report)
+    _check(instance, solve(instance, "min-drone"))
 
 
 def test_the_verifier_rejects_a_relay_whose_id_is_an_application_id():
     """A configuration reusing an application's id for a relay is refused, with the reason."""
     instance = _instance(("R1", "A2"))
-    good = solve(instance, "two-step")[0].configuration
+    two_step = solve(instance, "two-step")
+    two_step.raise_for_status()
+    good = two_step.configuration
     relay = good.relays[0]
     clash = NodePose("R1", relay.x, relay.y, relay.yaw)
     routes = {sid: [("R1" if n == relay.id else n) for n in good.path(sid)] for sid in good.routes}

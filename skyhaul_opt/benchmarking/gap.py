@@ -26,7 +26,6 @@ from pathlib import Path
 from skyhaul_opt.benchmarking.runner import TaskResult
 from skyhaul_opt.benchmarking.tasks import MethodRun, run_method
 from skyhaul_opt.bounds import chain_lower_bound
-from skyhaul_opt.formulations.highs_backend import SolverSettings
 from skyhaul_opt.instance import read_instance
 
 MIN_RELAY_METHODS = ("two-step", "air-part", "maxcap", "lns")
@@ -76,9 +75,17 @@ def gap_task(path: Path, parameters: GapParameters) -> TaskResult:
     runs = [run_method(instance, m, 1.0) for m in MIN_RELAY_METHODS]
     runs += [run_method(instance, m) for m in MEASURING_METHODS]
     seeds = tuple(r.configuration for r in runs if r.configuration is not None)
-    settings = SolverSettings(time_limit=parameters.time_limit, threads=parameters.threads)
     milp = run_method(
-        instance, "milp", 1.0, {"seeds": seeds, "lower_bounds": True, "settings": settings}
+        instance,
+        "milp",
+        1.0,
+        {
+            "seeds": seeds,
+            "auto_seed": False,  # seeded with every heuristic above instead
+            "lower_bounds": True,
+            "time_limit": parameters.time_limit,
+            "threads": parameters.threads,
+        },
     )
     stats = milp.statistics or {}
     floor = stats.get("relay_floor")

@@ -36,8 +36,8 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The parser of ``skyhaul`` and its subcommands."""
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The parser of ``skyhaul`` and its subcommands (``argv``: what ``solve --help`` shows)."""
     parser = _Parser(
         prog="skyhaul",
         description="Plan an airborne 60 GHz UAV backhaul: solve, verify, plot.",
@@ -45,13 +45,16 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"skyhaul_opt {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for command in COMMANDS:
-        command.register(commands)
+        if command is solve:
+            solve.register(commands, sys.argv[1:] if argv is None else argv)
+        else:
+            command.register(commands)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``skyhaul`` with ``argv`` (default: the process arguments); return the exit code."""
-    parser = build_parser()
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     try:
         return int(args.run(args))

@@ -8,6 +8,7 @@ import io
 import sys
 from pathlib import Path
 
+from skyhaul_opt.cli.method_flags import flag_value
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.safe_output import atomic_write_text, check_output_target
@@ -36,9 +37,9 @@ def pareto_targets(args: argparse.Namespace) -> tuple[str, str]:
         )
     for option, value in (
         ("--output", args.output),
-        ("--budget", args.budget),
+        ("--budget", flag_value(args, "--budget")),
         ("--target-lambda", args.target_lambda),
-        ("--write-model", getattr(args, "write_model", None)),
+        ("--write-model", flag_value(args, "--write-model")),
     ):
         if value is not None:
             raise InputError("<argument>", "--pareto", f"does not combine with {option}")

@@ -25,15 +25,25 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from skyhaul_opt import limits
 from skyhaul_opt.configuration.model import Configuration
 from skyhaul_opt.instance.model import Instance, RadioLayout
+from skyhaul_opt.params import Params, parameter
 
 # Sites closer than this (m) are the same site.
 SAME_SITE_M = 1e-6
 
 
+# Grid spacings below these are no finer a discretization (sites closer than 10 cm, yaws
+# closer than a hundredth of a degree are the same site and yaw to a 60 GHz link); the work
+# estimate (skyhaul_opt/workload.py) then bounds what the spacings that remain would build.
+MIN_GRID_STEP_M = 0.1
+MIN_ANGLE_STEP_DEG = 0.01
+MAX_YAWS = 360
+
+
 @dataclass(frozen=True)
-class GridParameters:
+class GridParameters(Params):
     """Parameters of the candidate-site and yaw generator (recorded in solution files).
 
     Parameters
@@ -53,35 +63,60 @@ class GridParameters:
         Uniform yaws per symmetry period at the GS and at each site.
     """
 
-    kind: str = "polar"
-    ring_step_m: float = 50.0
-    angle_step_deg: float = 15.0
-    square_step_m: float = 50.0
-    segment_step_m: float = 50.0
-    corridor_m: float | None = 150.0
-    yaw_count: int = 6
-
-    def __post_init__(self) -> None:
-        if self.kind not in ("polar", "square"):
-            raise ValueError(f'grid kind must be "polar" or "square", got {self.kind!r}')
-        for name in ("ring_step_m", "angle_step_deg", "square_step_m"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a finite number > 0, got {value}")
-        if not (math.isfinite(self.segment_step_m) and self.segment_step_m >= 0):
-            raise ValueError(
-                f"segment_step_m must be a finite number >= 0, got {self.segment_step_m}"
-            )
-        if self.corridor_m is not None and not (
-            math.isfinite(self.corridor_m) and self.corridor_m >= 0
-        ):
-            raise ValueError(
-                f"corridor_m must be a finite number >= 0 or None, got {self.corridor_m}"
-            )
-        if isinstance(self.yaw_count, bool) or not isinstance(self.yaw_count, int):
-            raise ValueError(f"yaw_count must be an integer, got {self.yaw_count!r}")
-        if self.yaw_count < 1:
-            raise ValueError(f"yaw_count must be >= 1, got {self.yaw_count}")
+    kind: str = parameter(
+        "polar", help="the grid of candidate sites", flag="--grid", choices=("polar", "square")
+    )
+    ring_step_m: float = parameter(
+        50.0,
+        help="polar ring spacing",
+        unit="m",
+        flag="--ring-step",
+        minimum=MIN_GRID_STEP_M,
+        maximum=limits.MAX_COORDINATE_M,
+    )
+    angle_step_deg: float = parameter(
+        15.0,
+        help="polar angular step",
+        unit="deg",
+        flag="--angle-step",
+        minimum=MIN_ANGLE_STEP_DEG,
+        maximum=360.0,
+    )
+    square_step_m: float = parameter(
+        50.0,
+        help="square grid spacing",
+        unit="m",
+        flag="--square-step",
+        minimum=MIN_GRID_STEP_M,
+        maximum=limits.MAX_COORDINATE_M,
+    )
+    segment_step_m: float = parameter(
+        50.0,
+        help="points along each GS-application segment every this many m (0: none)",
+        unit="m",
+        flag="--segment-step",
+        minimum=0.0,
+        maximum=limits.MAX_COORDINATE_M,
+    )
+    corridor_m: float | None = parameter(
+        150.0,
+        help="keep grid points within this distance of a GS-application segment (0 on the"
+        " command line, None in Python: keep all)",
+        unit="m",
+        flag="--corridor",
+        minimum=0.0,
+        maximum=limits.MAX_COORDINATE_M,
+        optional=True,
+        zero_is_none=True,
+    )
+    yaw_count: int = parameter(
+        6,
+        help="yaws per symmetry period at the GS and at each site",
+        flag="--yaws",
+        minimum=1,
+        maximum=MAX_YAWS,
+        integer=True,
+    )
 
     def record(self) -> dict:
         """The parameters as a JSON-ready dict."""

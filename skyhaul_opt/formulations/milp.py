@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from skyhaul_opt.configuration.model import Configuration, SolverOutput
-from skyhaul_opt.errors import InputError, NoSolutionError
+from skyhaul_opt.errors import InputError, NoSolutionError, ProvenInfeasibleError
 from skyhaul_opt.formulations.decode import FormulationError, decode, warm_start
 from skyhaul_opt.formulations.grid import Discretization, GridParameters, discretize
 from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model
@@ -310,7 +310,8 @@ def solve_milp(
             else (f"no incumbent found ({outcome.status})")
         )
         bound = "" if outcome.bound is None else f"; bound {outcome.bound:g}"
-        raise NoSolutionError(f"{instance.source}: milp: {what}{bound}")
+        error = ProvenInfeasibleError if outcome.status == "infeasible" else NoSolutionError
+        raise error(f"{instance.source}: milp: {what}{bound}")
 
     configuration, model_lambda = decode(tables, matrix, variant, outcome.values)
     _check(instance, configuration, variant, outcome.objective, model_lambda)

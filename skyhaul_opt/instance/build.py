@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -43,13 +44,14 @@ from skyhaul_opt.validation import validate
 COINCIDENT_M = 1e-6
 
 
-def read_instance(path: str | os.PathLike[str]) -> Instance:
-    """Read and validate an instance file.
+def read_instance(source: str | os.PathLike[str] | Mapping[str, Any]) -> Instance:
+    """Read and validate an instance file, or an instance document already in memory.
 
     Parameters
     ----------
-    path
-        The JSON instance file.
+    source
+        The JSON instance file, or its parsed document (a dict, as in the file; relative
+        profile file references are then resolved against the working directory).
 
     Returns
     -------
@@ -59,9 +61,19 @@ def read_instance(path: str | os.PathLike[str]) -> Instance:
     Raises
     ------
     InputError
-        With a one-line message naming the file, the field path and the problem.
+        With a one-line message naming the file (``<dict>`` for a document), the field path
+        and the problem.
+
+    Examples
+    --------
+    >>> from skyhaul_opt import read_instance
+    >>> inst = read_instance("instances/paper/exp1-far.json")
+    >>> inst.name, len(inst.applications)
+    ('exp1-far', 2)
     """
-    path = Path(path)
+    if isinstance(source, Mapping):
+        return instance_from_document(dict(source), source="<dict>")
+    path = Path(source)
     return instance_from_document(read_json(path), source=path.name, base_dir=path.parent)
 
 

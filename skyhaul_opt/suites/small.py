@@ -58,17 +58,17 @@ def known_feasible(document: dict[str, Any], max_relays: int = MAX_RELAYS) -> bo
     """
     from skyhaul_opt.bounds import chain_lower_bound
     from skyhaul_opt.instance import instance_from_document
-    from skyhaul_opt.solve import solve
+    from skyhaul_opt.solving import solve
 
     instance = instance_from_document(document)
     bound = chain_lower_bound(instance)
     if bound is None or bound > max_relays:  # a cheap proof that MaxCap needs more
         return False
     try:
-        solution, _ = solve(instance, "maxcap", 1.0)
-    except SkyhaulError:
+        result = solve(instance, "maxcap", 1.0)
+    except SkyhaulError:  # refused (a work limit)
         return False
-    return solution.configuration.relay_count <= max_relays
+    return result.feasible and result.relays <= max_relays
 
 
 def small_document(seed: int, apps: int, radios: int, draw: int) -> dict[str, Any]:

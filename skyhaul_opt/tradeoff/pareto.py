@@ -10,7 +10,7 @@ relays, exact for that count). With ``milp`` each budget is the MILP's own fixed
 (maximize ``lambda``), and MinDrone competes at 0; a point whose status is optimal is the proven
 best on the MILP's grid.
 
-Every configuration is verified (:func:`skyhaul_opt.solve.solve`), and the curve records the
+Every configuration is verified (:func:`skyhaul_opt.solve`), and the curve records the
 verifier's ``lambda``. A configuration with fewer relays also fits a larger budget, so each point
 is the best of its own run and the points below it (on a tie, the one with fewer relays): the
 curve is monotone by construction, and a point carried from a smaller budget says so. At 0 relays
@@ -34,7 +34,7 @@ from skyhaul_opt.errors import InputError, NoSolutionError, SkyhaulError, Target
 from skyhaul_opt.heuristics.best_lambda import highest_reachable
 from skyhaul_opt.heuristics.clock import RunClock
 from skyhaul_opt.instance.model import Instance
-from skyhaul_opt.solve import solve
+from skyhaul_opt.solving import solve
 
 #: Width of the final bracket of the bisection on the target.
 PARETO_TOLERANCE = 1e-2
@@ -97,11 +97,9 @@ class _Runs:
 
     def target(self, level: float) -> tuple[Configuration, float] | None:
         if level not in self.at:
-            try:
-                solution, report = solve(self.instance, self.method, level, self.options)
-                self.at[level] = (solution.configuration, report.lam)
-            except NoSolutionError:  # also TargetNotMetError: nothing at this level
-                self.at[level] = None
+            result = solve(self.instance, self.method, level, **self.options)
+            # below the target there is nothing at this level
+            self.at[level] = (result.configuration, result.lam) if result.feasible else None
         return self.at[level]
 
     def within(self, budget: int) -> tuple[float, tuple[Configuration, float]] | None:
@@ -115,13 +113,10 @@ class _Runs:
 
     def budget(self, budget: int) -> tuple[Configuration, float, bool] | None:
         """The MILP's fixed-budget variant (maximize lambda with at most ``budget`` relays)."""
-        options = {**self.options, "budget": budget}
-        try:
-            solution, report = solve(self.instance, self.method, None, options)
-        except (TargetNotMetError, NoSolutionError):
+        result = solve(self.instance, self.method, None, **{**self.options, "budget": budget})
+        if not result.feasible:
             return None
-        proven = solution.statistics.get("status") == "optimal"
-        return solution.configuration, report.lam, proven
+        return result.configuration, result.lam, result.statistics.record.get("status") == "optimal"
 
 
 def pareto_curve(
@@ -139,8 +134,9 @@ def pareto_curve(
     method
         One of :data:`PARETO_METHODS`.
     options
-        The method's options (as for :func:`skyhaul_opt.solve.solve`; e.g. its time limit,
-        which bounds each run).
+        Keyword arguments of :func:`skyhaul_opt.solve` for every run: the method's ``params``
+        or parameters by name (e.g. its time limit, which bounds each run), ``limits``, and
+        the ``progress`` and ``log`` hooks.
     progress
         Called with one line per point (``None``: silent).
 
@@ -167,8 +163,9 @@ def pareto_curve(
         if budget == 0:
             # MinDrone is exact without relays (only the GS yaw is free); the MILP may prove it
             with contextlib.suppress(SkyhaulError):
-                solution, report = solve(instance, "min-drone", 0.0)
-                candidates.append((solution.configuration, report.lam, "min-drone", False))
+                drone = solve(instance, "min-drone", 0.0)
+                if drone.feasible:
+                    candidates.append((drone.configuration, drone.lam, "min-drone", False))
         if method == "milp":
             own = runs.budget(budget)
             if own is not None:
@@ -190,16 +187,16 @@ def pareto_curve(
 
 def _top(instance, method, options):
     """The method's own solve at lambda 1 (or its best below): relays and the point."""
-    try:
-        solution, report = solve(instance, method, 1.0, options)
-    except TargetNotMetError as error:
-        if getattr(error, "solution", None) is None:
-            raise NoSolutionError(str(error)) from None
-        solution, report = error.solution, error.report
+    result = solve(instance, method, 1.0, **options)
+    if result.solution is None or result.report is None:
+        if result.error is not None and not isinstance(result.error, TargetNotMetError):
+            raise result.error
+        raise NoSolutionError(result.message)
+    solution = result.solution
     proven = solution.statistics.get("status") == "optimal"
     configuration = solution.configuration
     source = f"{method} at lambda {solution.target_lambda:.4g}"
-    return configuration.relay_count, (configuration, report.lam, source, proven)
+    return configuration.relay_count, (configuration, result.report.lam, source, proven)
 
 
 def _monotone(method: str, found) -> ParetoCurve:

@@ -129,9 +129,7 @@ def test_provenance_records_the_commit_of_the_package_wherever_it_runs(tmp_path,
 
 def test_a_method_that_finds_nothing_is_not_called_infeasible(paper_instances):
     """A MILP stopped before any incumbent is 'no solution': the instance is not infeasible."""
-    from skyhaul_opt.formulations.highs_backend import SolverSettings
-
-    settings = SolverSettings(time_limit=1e-3, threads=1)
-    run = run_method(paper_instances["exp1-far"], "milp", 1.0, {"settings": settings, "seeds": ()})
+    options = {"time_limit": 1e-3, "threads": 1, "seeds": (), "auto_seed": False}
+    run = run_method(paper_instances["exp1-far"], "milp", 1.0, options)
     assert run.status in ("no solution", "ok")
     assert run.status != "infeasible"

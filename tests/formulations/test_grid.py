@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from skyhaul_opt.configuration import Configuration, NodePose
+from skyhaul_opt.errors import InputError
 from skyhaul_opt.formulations.grid import (
     GridParameters,
     discretize,
@@ -419,11 +420,17 @@ def test_unlimited_ground_station_has_the_single_yaw_zero():
         {"corridor_m": -1.0},
         {"yaw_count": 0},
         {"yaw_count": -2},
+        # the command line's ranges: steps of 0.1 m and 0.01 deg at least, 360 yaws at most
+        {"ring_step_m": 0.05},
+        {"square_step_m": 0.05},
+        {"angle_step_deg": 0.005},
+        {"angle_step_deg": 360.5},
+        {"yaw_count": 361},
     ],
 )
 def test_grid_parameters_reject_bad_values(bad):
-    """GridParameters raises ValueError for an unknown kind and out-of-range values."""
-    with pytest.raises(ValueError):
+    """GridParameters raises InputError naming the field for a bad kind or an out-of-range value."""
+    with pytest.raises(InputError, match=rf"^<argument>: {next(iter(bad))}: must "):
         GridParameters(**bad)
 
 
@@ -437,16 +444,26 @@ def test_grid_parameters_reject_bad_values(bad):
     ],
 )
 def test_grid_parameters_reject_non_finite_and_non_integer_values(bad):
-    """GridParameters raises ValueError for NaN/infinite steps and a fractional yaw_count."""
-    with pytest.raises(ValueError):
+    """GridParameters raises InputError naming the field for NaN/infinite steps and 2.5 yaws."""
+    with pytest.raises(InputError, match=rf"^<argument>: {next(iter(bad))}: must be an? "):
         GridParameters(**bad)
 
 
 @pytest.mark.parametrize(
-    "good", [{"segment_step_m": 0.0}, {"corridor_m": 0.0}, {"corridor_m": None}]
+    "good",
+    [
+        {"segment_step_m": 0.0},
+        {"corridor_m": 0.0},
+        {"corridor_m": None},
+        {"ring_step_m": 0.1},
+        {"square_step_m": 0.1},
+        {"angle_step_deg": 0.01},
+        {"angle_step_deg": 360.0},
+        {"yaw_count": 360},
+    ],
 )
 def test_grid_parameters_accept_boundary_values(good):
-    """segment_step_m = 0 (no segment points), corridor_m = 0 and None are valid."""
+    """segment_step_m = 0 (no segment points), corridor_m = 0 and None, and the range ends."""
     assert getattr(GridParameters(**good), next(iter(good))) == next(iter(good.values()))
 
 

@@ -16,6 +16,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from skyhaul_opt import solve
 from skyhaul_opt.formulations.milp_window import (
     WindowSettings,
     milp_window_move,
@@ -27,7 +28,6 @@ from skyhaul_opt.heuristics.clock import RunClock
 from skyhaul_opt.heuristics.lns.search import solve_lns
 from skyhaul_opt.heuristics.two_step import solve_two_step
 from skyhaul_opt.instance import read_instance
-from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier import verify
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -130,7 +130,9 @@ def test_lns_with_the_move_is_never_worse_than_without():
     """The registered lns (with the MILP window) never has more relays than the bare search."""
     instance = read_instance(ROOT / "instances" / "small" / "small-a4-r3-01.json")
     bare = solve_lns(instance, 1.0).configuration.relay_count
-    solution, report = solve(instance, "lns")
+    result = solve(instance, "lns")
+    assert result.feasible, result.message
+    solution, report = result.solution, result.report
     assert report.feasible
     assert solution.configuration.relay_count <= bare
     assert "large_moves" in solution.statistics

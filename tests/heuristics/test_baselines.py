@@ -8,12 +8,12 @@ import math
 import numpy as np
 import pytest
 
+from skyhaul_opt import solve
 from skyhaul_opt.errors import NoSolutionError
 from skyhaul_opt.heuristics.maxcap import solve_maxcap
 from skyhaul_opt.heuristics.steiner_mst import mst_relay_count, solve_steiner_mst, spanning_tree
 from skyhaul_opt.heuristics.two_step import solve_two_step
 from skyhaul_opt.instance import instance_from_document
-from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier import verify
 
 
@@ -125,8 +125,9 @@ def test_steiner_mst_keeps_relays_of_meeting_edges_apart():
 
     path = Path(__file__).resolve().parents[2] / "instances/paradise/paradise-z02-t05-a20.json"
     instance = read_instance(path)
-    solution, report = solve(instance, "steiner-mst", None, {"max_hop_m": 100.0})
-    assert report.feasible
-    nodes = list(solution.configuration.nodes.values())
+    result = solve(instance, "steiner-mst", max_hop_m=100.0)
+    assert result.feasible, result.message
+    assert result.report.feasible
+    nodes = list(result.configuration.nodes.values())
     gaps = [math.dist((a.x, a.y), (b.x, b.y)) for a, b in itertools.combinations(nodes, 2)]
     assert min(gaps) >= instance.flight.safety_distance

@@ -6,12 +6,12 @@ from pathlib import Path
 
 import pytest
 
+from skyhaul_opt import Status, solve
 from skyhaul_opt.bounds import gs_capacity_bound
 from skyhaul_opt.errors import TargetNotMetError
 from skyhaul_opt.heuristics.best_lambda import LAMBDA_TOLERANCE, highest_reachable
 from skyhaul_opt.heuristics.clock import RunClock
 from skyhaul_opt.instance import instance_from_document, read_instance
-from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier import verify
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -92,20 +92,20 @@ def test_the_clock_reports_progress_lines():
 @pytest.fixture(scope="module")
 def two_step_best():
     instance = read_instance(UNREACHABLE)
-    with pytest.raises(TargetNotMetError) as caught:
-        solve(instance, "two-step", 1.0)
-    return instance, caught.value
+    return instance, solve(instance, "two-step", 1.0)
 
 
-def test_two_step_raises_its_verified_best_below_an_unreachable_target(two_step_best):
-    """two-step cannot reach lambda 1 here: TargetNotMetError with its verified best.
+def test_two_step_returns_its_verified_best_below_an_unreachable_target(two_step_best):
+    """two-step cannot reach lambda 1 here: status TARGET_NOT_MET with its verified best.
 
     The solution is feasible at its own lambda, which is below 1, at most the GS capacity
     bound, and at least the level the bisection found; the message names that lambda, the
     relay count and the bound, and says the target is not proven unreachable (bound > 1).
+    ``raise_for_status`` raises that message as a TargetNotMetError carrying the same best.
     """
-    instance, error = two_step_best
-    report, solution = error.report, error.solution
+    instance, result = two_step_best
+    assert result.status is Status.TARGET_NOT_MET and not result.feasible
+    report, solution = result.report, result.solution
     assert report is not None and solution is not None and report.feasible
     assert verify(instance, solution.configuration, target=report.lam).feasible
     bound = gs_capacity_bound(instance)
@@ -118,10 +118,15 @@ def test_two_step_raises_its_verified_best_below_an_unreachable_target(two_step_
     assert solution.target_lambda == statistics["reached_target"]
     assert statistics["requested_target_lambda"] == 1.0
     assert solution.configuration.relay_count == report.relay_count
-    message = str(error)
+    assert result.relays == report.relay_count and result.lam == report.lam
+    message = result.message
     assert f"best verified: lambda {report.lam:.4f} with {report.relay_count} relays" in message
     assert bound.describe() in message and "not proven unreachable" in message
     assert "\n" not in message
+    with pytest.raises(TargetNotMetError) as caught:
+        result.raise_for_status()
+    assert str(caught.value) == message
+    assert caught.value.solution is solution and caught.value.report is report
 
 
 def test_a_target_above_the_gs_capacity_bound_is_proven_unreachable():
@@ -143,11 +148,10 @@ def test_a_target_above_the_gs_capacity_bound_is_proven_unreachable():
     instance = instance_from_document(document)
     bound = gs_capacity_bound(instance)
     assert bound.lam == pytest.approx(1000.0 / 1200.0) and bound.proves_unreachable(1.0)
-    with pytest.raises(TargetNotMetError) as caught:
-        solve(instance, "two-step", 1.0)
-    error = caught.value
-    assert error.report.feasible
-    assert bound.lam - 2 * LAMBDA_TOLERANCE <= error.report.lam <= bound.lam
-    message = str(error)
+    result = solve(instance, "two-step", 1.0)
+    assert result.status is Status.TARGET_NOT_MET
+    assert result.report.feasible
+    assert bound.lam - 2 * LAMBDA_TOLERANCE <= result.report.lam <= bound.lam
+    message = result.message
     assert message.endswith(f"{bound.describe()}: proven unreachable")
     assert "not proven" not in message

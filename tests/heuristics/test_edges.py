@@ -10,10 +10,10 @@ import math
 import numpy as np
 import pytest
 
+from skyhaul_opt import solve
 from skyhaul_opt.configuration.model import Configuration, NodePose
 from skyhaul_opt.instance import instance_from_document
 from skyhaul_opt.margins import keeps_margins
-from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier import verify
 
 HALF_SECTOR_MARGIN_DEG = 0.5e-3  # half of SECTOR_MARGIN_RAD (1e-3 deg): what checks accept
@@ -109,7 +109,9 @@ def test_steiner_mst_keeps_hub_relays_out_of_the_gs_safety_distance(name):
     """An application close to the GS gets its hub turned aside: the instance now solves."""
     gs_radios, apps = NEAR_GS[name]
     instance = _instance(name, gs_radios, apps)
-    solution, report = solve(instance, "steiner-mst")
+    result = solve(instance, "steiner-mst")
+    assert result.feasible, result.message
+    solution, report = result.solution, result.report
     assert report.feasible
     points = np.array([[n.x, n.y] for n in solution.configuration.nodes.values()])
     gaps = np.hypot(*(points[:, None, :] - points[None, :, :]).transpose(2, 0, 1))
@@ -126,7 +128,9 @@ def test_hops_at_the_aligned_range_keep_the_capacity_margin(method):
     max_range(demand) the same edge.
     """
     instance = _instance("range", "unlimited", [(800.0, 0.0, 100.0), (0.0, 1200.0, 100.0)], 2)
-    solution, report = solve(instance, method)
+    result = solve(instance, method)
+    assert result.feasible, result.message
+    solution, report = result.solution, result.report
     _, capacity = _margins(instance, report, solution.configuration)
     assert capacity >= HALF_CAPACITY_MARGIN
 
@@ -145,7 +149,9 @@ def test_neighbours_on_exact_ties_are_kept_off_the_sector_boundaries(method):
     """
     instance = _instance("ties", 3, TIES)
     target = 0.0 if method in ("steiner-mst", "min-drone") else 1.0
-    solution, report = solve(instance, method, target_lambda=target)
+    result = solve(instance, method, target_lambda=target)
+    assert result.feasible, result.message
+    solution, report = result.solution, result.report
     configuration = solution.configuration
     sector, _ = _margins(instance, report, configuration)
     assert sector >= HALF_SECTOR_MARGIN_DEG
@@ -176,7 +182,9 @@ def test_a_demand_equal_to_the_cap_gets_a_chain_that_keeps_its_verdict(method, g
             ],
         }
     )
-    solution, report = solve(instance, method)
+    result = solve(instance, method)
+    assert result.feasible, result.message
+    solution, report = result.solution, result.report
     assert report.feasible and report.lam == pytest.approx(1.0)
     assert keeps_margins(instance, solution.configuration)
     # the session at the cap rides links whose raw capacity clears the cap by the margin

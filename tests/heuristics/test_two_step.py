@@ -7,13 +7,13 @@ import math
 import numpy as np
 import pytest
 
+from skyhaul_opt import solve
 from skyhaul_opt.configuration import solution_document
 from skyhaul_opt.errors import NoSolutionError
 from skyhaul_opt.heuristics.contraction_region import contraction_points, disc_vertices
 from skyhaul_opt.heuristics.radial import radial_step
 from skyhaul_opt.heuristics.two_step import solve_two_step
 from skyhaul_opt.instance import instance_from_document
-from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier import verify
 
 HEURISTICS = ("two-step", "air-part", "maxcap", "steiner-mst", "min-drone")
@@ -23,22 +23,26 @@ HEURISTICS = ("two-step", "air-part", "maxcap", "steiner-mst", "min-drone")
 def test_every_method_is_verifier_feasible_on_every_paper_instance(method, paper_instances):
     """solve() verifies every configuration; none is rejected on the paper's experiments."""
     for instance in paper_instances.values():
-        _, report = solve(instance, method)
-        assert report.feasible, (method, instance.name, report.reasons)
+        result = solve(instance, method)
+        assert result.feasible, (method, instance.name, result.message)
+        assert result.report.feasible, (method, instance.name, result.report.reasons)
 
 
 @pytest.mark.parametrize("method", ("two-step", "air-part", "maxcap"))
 def test_full_satisfaction_methods_reach_lambda_one(method, paper_instances):
     """maxcap, air-part and two-step reach lambda = 1 on every (feasible) paper instance."""
     for instance in paper_instances.values():
-        _, report = solve(instance, method, target_lambda=1.0)
-        assert report.lam >= 1 - 1e-6
+        result = solve(instance, method, target_lambda=1.0)
+        assert result.feasible, (method, instance.name, result.message)
+        assert result.lam >= 1 - 1e-6
 
 
 def test_exp1_far_at_the_papers_threshold_needs_one_relay(paper_instances):
     """At lambda = 0.75 two-step contracts the two chains into the paper's single relay."""
     instance = paper_instances["exp1-far"]
-    solution, report = solve(instance, "two-step", target_lambda=0.75)
+    result = solve(instance, "two-step", target_lambda=0.75)
+    assert result.feasible, result.message
+    solution, report = result.solution, result.report
     assert solution.configuration.relay_count == 1
     assert report.lam == pytest.approx(0.79, abs=0.02)  # DESIGN §2: ~0.79 with one relay
     assert solution.statistics["radial_relays"] == 2
@@ -46,7 +50,9 @@ def test_exp1_far_at_the_papers_threshold_needs_one_relay(paper_instances):
 
 def test_exp1_near_contracts_two_relays_into_one(paper_instances):
     """At lambda = 1 the radial step's two chains become one shared relay."""
-    solution, _ = solve(paper_instances["exp1-near"], "two-step")
+    result = solve(paper_instances["exp1-near"], "two-step")
+    result.raise_for_status()
+    solution = result.solution
     assert solution.statistics["radial_relays"] == 2
     assert solution.configuration.relay_count == 1
 
@@ -54,9 +60,10 @@ def test_exp1_near_contracts_two_relays_into_one(paper_instances):
 def test_same_input_same_configuration_bit_for_bit(paper_instances):
     """Two runs give identical solution documents (statistics aside: they hold times)."""
     for name in ("exp1-near", "exp2"):
-        first, _ = solve(paper_instances[name], "two-step")
-        second, _ = solve(paper_instances[name], "two-step")
-        a, b = solution_document(first), solution_document(second)
+        first = solve(paper_instances[name], "two-step")
+        second = solve(paper_instances[name], "two-step")
+        assert first.feasible and second.feasible, name
+        a, b = solution_document(first.solution), solution_document(second.solution)
         assert a["configuration"] == b["configuration"]
         assert a["metrics"] == b["metrics"]
 
@@ -113,12 +120,14 @@ def test_two_step_never_uses_more_relays_than_air_part_on_200_instances():
 def test_budget_mode_maximizes_lambda_within_the_relays(paper_instances):
     """With one relay exp1-far reaches ~0.79; with none, MinDrone's lambda or better."""
     instance = paper_instances["exp1-far"]
-    one, report = solve(instance, "two-step", options={"budget": 1, "yaw_step_deg": 5.0})
-    assert one.configuration.relay_count <= 1 and report.lam == pytest.approx(0.79, abs=0.02)
-    assert one.target_lambda == 0.0
-    none, report = solve(instance, "two-step", options={"budget": 0, "yaw_step_deg": 5.0})
+    one = solve(instance, "two-step", budget=1, yaw_step_deg=5.0)
+    assert one.feasible, one.message
+    assert one.relays <= 1 and one.lam == pytest.approx(0.79, abs=0.02)
+    assert one.target_lambda == 0.0 and one.solution.target_lambda == 0.0
+    none = solve(instance, "two-step", budget=0, yaw_step_deg=5.0)
+    assert none.feasible, none.message
     assert none.configuration.relay_count == 0
-    assert report.lam >= solve(instance, "min-drone")[1].lam - 1e-3
+    assert none.lam >= solve(instance, "min-drone").lam - 1e-3
 
 
 def test_radial_step_zig_zags_three_radio_chains(base_document):
@@ -166,8 +175,9 @@ def test_an_application_the_gs_reaches_directly_gets_no_relay(radios):
         "applications": [{"id": "A1", "x": 248.554, "y": -30.027, "demand_mbps": 357}],
     }
     instance = instance_from_document(document)
-    _, direct = solve(instance, "min-drone", target_lambda=1.0)
-    assert direct.feasible
+    direct = solve(instance, "min-drone", target_lambda=1.0)
+    assert direct.feasible and direct.report.feasible
     for method in ("two-step", "air-part", "maxcap"):
-        solution, report = solve(instance, method, target_lambda=1.0)
-        assert report.feasible and solution.configuration.relay_count == 0, method
+        result = solve(instance, method, target_lambda=1.0)
+        assert result.feasible, (method, result.message)
+        assert result.report.feasible and result.configuration.relay_count == 0, method

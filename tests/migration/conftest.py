@@ -7,11 +7,18 @@ import dataclasses
 import numpy as np
 import pytest
 
+from skyhaul_opt import solve
 from skyhaul_opt.configuration.model import Configuration, NodePose, default_ground_station
 from skyhaul_opt.instance.model import AltitudeBand
-from skyhaul_opt.solve import solve
 
 MAX_VEHICLES = 30  # per migration, the GS included
+
+
+def _two_step(instance):
+    """two-step's verified configuration at lambda 1 (raises when it does not reach it)."""
+    result = solve(instance, "two-step")
+    result.raise_for_status()
+    return result.configuration
 
 
 @pytest.fixture(scope="session")
@@ -21,8 +28,8 @@ def exp3_configurations(paper_instances):
     The same construction as ``tests/missions/conftest.py``: the paper's experiment 3, where
     the relay serving APP1 is re-purposed for APP2 while the applications swap sides.
     """
-    old = solve(paper_instances["exp3-before"], "two-step")[0].configuration
-    new = solve(paper_instances["exp3-after"], "two-step")[0].configuration
+    old = _two_step(paper_instances["exp3-before"])
+    new = _two_step(paper_instances["exp3-after"])
     return paper_instances["exp3-after"], old, new
 
 

@@ -4,15 +4,22 @@ from __future__ import annotations
 
 import pytest
 
+from skyhaul_opt import solve
 from skyhaul_opt.migration import plan_migration, read_plan, write_plan
-from skyhaul_opt.solve import solve
+
+
+def _two_step(instance):
+    """two-step's verified configuration at lambda 1 (raises when it does not reach it)."""
+    result = solve(instance, "two-step")
+    result.raise_for_status()
+    return result.configuration
 
 
 @pytest.fixture(scope="session")
 def exp3_configurations(paper_instances):
     """(instance after, configuration before, configuration after), by two-step."""
-    old = solve(paper_instances["exp3-before"], "two-step")[0].configuration
-    new = solve(paper_instances["exp3-after"], "two-step")[0].configuration
+    old = _two_step(paper_instances["exp3-before"])
+    new = _two_step(paper_instances["exp3-after"])
     return paper_instances["exp3-after"], old, new
 
 

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import pytest
 
+from skyhaul_opt import solve
 from skyhaul_opt.fileio import dumps_json
 from skyhaul_opt.instance import read_instance
-from skyhaul_opt.solve import solve
 from skyhaul_opt.suites import medium
 from skyhaul_opt.suites.medium import APP_COUNTS, RELAY_RADIOS, gs_choices, medium_document
 
@@ -55,5 +55,7 @@ def test_manifest_lists_every_instance_and_the_command():
 @pytest.mark.parametrize("name", ["medium-a3-gu-r3", "medium-a4-g2-r3"])
 def test_two_step_reaches_lambda_1(name):
     """The filter's promise, checked through the verifier on two instances."""
-    _, report = solve(read_instance(FOLDER / f"{name}.json"), "two-step", 1.0)
+    result = solve(read_instance(FOLDER / f"{name}.json"), "two-step", 1.0)
+    assert result.feasible, result.message
+    report = result.report
     assert report.feasible and report.lam >= 1 - 1e-6

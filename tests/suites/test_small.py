@@ -13,8 +13,8 @@ import math
 
 import pytest
 
+from skyhaul_opt import solve
 from skyhaul_opt.instance import instance_from_document
-from skyhaul_opt.solve import solve
 from skyhaul_opt.suites import small
 from skyhaul_opt.suites.small import (
     APP_COUNTS,
@@ -114,7 +114,9 @@ def test_larger_instances_have_the_documented_make_up_and_are_feasible(key):
 
 def assert_maxcap_verifies(document) -> None:
     instance = instance_from_document(document)
-    solution, report = solve(instance, "maxcap", 1.0)
+    result = solve(instance, "maxcap", 1.0)
+    assert result.feasible, result.message
+    solution, report = result.solution, result.report
     assert report.feasible and report.lam >= 1.0 - 1e-9
     independent = verify(instance, solution.configuration, target=1.0)
     assert independent.feasible and independent.lam >= 1.0 - 1e-9

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
+from skyhaul_opt import solve
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance import read_instance
-from skyhaul_opt.solve import solve
 from skyhaul_opt.tradeoff.pareto import knee_index, pareto_curve
 from skyhaul_opt.verifier import verify
 
@@ -34,10 +34,11 @@ def test_curve_is_monotone_verified_and_ends_at_the_methods_solve(method, name):
         assert point.relays is not None and point.relays <= point.budget
         report = verify(instance, point.configuration, target=0.0)
         assert report.lam == pytest.approx(point.lam, abs=1e-9)
-    own, report = solve(instance, method, 1.0)
+    own = solve(instance, method, 1.0)
+    assert own.feasible, own.message
     assert curve.points[-1].budget == own.configuration.relay_count
     assert curve.points[-1].configuration == own.configuration
-    assert curve.points[-1].lam == pytest.approx(report.lam)
+    assert curve.points[-1].lam == pytest.approx(own.lam)
 
 
 def test_exp1_far_lns_curve_matches_the_paper_and_the_milp():

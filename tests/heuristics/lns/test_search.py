@@ -15,11 +15,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from skyhaul_opt import solve
 from skyhaul_opt.errors import NoSolutionError, TargetNotMetError
 from skyhaul_opt.heuristics.lns.search import improve, solve_lns
 from skyhaul_opt.heuristics.two_step import solve_two_step
 from skyhaul_opt.instance import instance_from_document, read_instance
-from skyhaul_opt.solve import solve
 from skyhaul_opt.verifier import verify
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -29,7 +29,9 @@ SKYHAUL = Path(sys.executable).parent / "skyhaul"
 
 def test_exp1_far_needs_the_milps_two_relays():
     """exp1-far at lambda 1: two relays near the GS, one long hop each (two-step: 6)."""
-    solution, report = solve(read_instance(PAPER / "exp1-far.json"), "lns", 1.0)
+    result = solve(read_instance(PAPER / "exp1-far.json"), "lns", 1.0)
+    assert result.feasible, result.message
+    solution, report = result.solution, result.report
     assert report.feasible and report.lam >= 1 - 1e-6
     assert solution.configuration.relay_count == 2
     assert solution.statistics["two_step_relays"] == 6
@@ -38,7 +40,9 @@ def test_exp1_far_needs_the_milps_two_relays():
 @pytest.mark.parametrize("name", ["exp1-near", "exp2", "exp3-before", "exp3-after"])
 def test_paper_experiments_at_the_milps_committed_count(name):
     """The MILP's committed results (README): one relay on each of these at lambda 1."""
-    solution, report = solve(read_instance(PAPER / f"{name}.json"), "lns", 1.0)
+    result = solve(read_instance(PAPER / f"{name}.json"), "lns", 1.0)
+    assert result.feasible, result.message
+    solution, report = result.solution, result.report
     assert report.feasible
     assert solution.configuration.relay_count <= 1
 
@@ -58,7 +62,9 @@ def test_optimal_wherever_the_milp_proved_optimality_on_small():
     assert len(optima) >= 40
     for name, relays in sorted(optima.items()):
         instance = read_instance(ROOT / "instances" / "small" / f"{name}.json")
-        solution, report = solve(instance, "lns")
+        result = solve(instance, "lns")
+        assert result.feasible, (name, result.message)
+        solution, report = result.solution, result.report
         assert report.feasible, name
         assert solution.configuration.relay_count == relays, name
 

@@ -1,0 +1,117 @@
+"""The parameters of the heuristics and baselines, one frozen class per method.
+
+Each field declares its default, unit, range and ``skyhaul solve`` flag
+(:func:`skyhaul_opt.params.parameter`); :mod:`skyhaul_opt.methods` binds each class to its
+method, and the command line generates the method's flags from it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from skyhaul_opt import limits
+from skyhaul_opt.params import Params, parameter
+
+MAX_RELAYS = 10_000
+MAX_SECONDS = 7 * 24 * 3600.0  # a week
+
+
+def budget() -> object:
+    """The ``budget`` field: maximize ``lambda`` with at most this many relays."""
+    return parameter(
+        None,
+        help="maximize lambda with at most this many relays instead of minimizing relays at"
+        " the target",
+        minimum=0,
+        maximum=MAX_RELAYS,
+        integer=True,
+    )
+
+
+def yaw_step_deg() -> object:
+    """The ``yaw_step_deg`` field: the uniform part of the GS yaw search."""
+    return parameter(
+        1.0,
+        help="spacing of the uniform part of the GS yaw search, in (0, 360] (the alignments and"
+        " the midpoints between sector changes are always tried too)",
+        unit="deg",
+        flag="--yaw-step",
+        above=0.0,
+        maximum=360.0,
+    )
+
+
+def time_limit(default: float | None, what: str) -> object:
+    """The ``time_limit`` field of a method that searches."""
+    return parameter(
+        default,
+        help=f"time limit, > 0 and at most a week: {what}",
+        unit="s",
+        above=0.0,
+        maximum=MAX_SECONDS,
+    )
+
+
+SEARCH_STOPS = "stop the search then and return the best verified configuration found"
+
+
+@dataclass(frozen=True)
+class TwoStepParams(Params):
+    """Parameters of ``two-step`` (SkyHaul's Alg. 1: radial step, then angular contraction)."""
+
+    budget: int | None = budget()
+    yaw_step_deg: float = yaw_step_deg()
+    refine: bool = parameter(
+        True,
+        help="contract also at refined points between the paper's candidate points",
+        negated=True,
+        flag_help="contract only at the paper's candidate points",
+    )
+    time_limit: float | None = time_limit(None, SEARCH_STOPS)
+
+
+@dataclass(frozen=True)
+class AirPartParams(Params):
+    """Parameters of ``air-part`` (the radial step alone, the paper's Air-Part baseline)."""
+
+    budget: int | None = budget()
+    yaw_step_deg: float = yaw_step_deg()
+    time_limit: float | None = time_limit(None, SEARCH_STOPS)
+
+
+@dataclass(frozen=True)
+class MaxCapParams(Params):
+    """Parameters of ``maxcap`` (one chain per session sized in isolation)."""
+
+    yaw_step_deg: float = yaw_step_deg()
+    time_limit: float | None = time_limit(None, SEARCH_STOPS)
+
+
+@dataclass(frozen=True)
+class LnsParams(Params):
+    """Parameters of ``lns`` (two-step and Air-Part improved by verified moves)."""
+
+    time_limit: float | None = time_limit(
+        25.0,
+        "counted from the start; the seeds (two-step, then Air-Part while time is left) always"
+        " finish, then the search returns the best verified configuration found",
+    )
+
+
+@dataclass(frozen=True)
+class SteinerMstParams(Params):
+    """Parameters of ``steiner-mst`` (a spanning tree with relays on long edges)."""
+
+    max_hop_m: float | None = parameter(
+        None,
+        help="longest link of the tree (default: the aligned range at the threshold)",
+        unit="m",
+        flag="--max-hop",
+        above=0.0,
+        maximum=limits.MAX_COORDINATE_M,
+    )
+
+
+@dataclass(frozen=True)
+class MinDroneParams(Params):
+    """``min-drone`` has no parameters (no relays; the GS yaw that maximizes ``lambda``)."""
