@@ -25,12 +25,12 @@ from _common import median_seconds, provenance, write_csv
 
 from skyhaul_opt.formulations.dcr_pyomo import build_pyomo_model
 from skyhaul_opt.formulations.grid import GridParameters, discretize
-from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model, to_highs_lp
 from skyhaul_opt.formulations.matrix_model import build_matrix_model
 from skyhaul_opt.formulations.pyomo_backend import solve_pyomo
 from skyhaul_opt.formulations.tables import build_tables
 from skyhaul_opt.formulations.variant import Variant
 from skyhaul_opt.instance import instance_from_document
+from skyhaul_opt.mip.highs import SolverSettings, solve_matrix_model, to_highs_lp
 from skyhaul_opt.safe_output import atomic_write_text
 
 OUT = Path(__file__).resolve().parent / "results" / "milp_build"

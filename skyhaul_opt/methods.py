@@ -233,7 +233,7 @@ def _lns(instance: Instance, target_lambda: float, params, limits, hooks) -> Sol
 
 
 def _settings(params, hooks: Hooks):
-    from skyhaul_opt.formulations.highs_backend import SolverSettings
+    from skyhaul_opt.mip.highs import SolverSettings
 
     return SolverSettings(params.time_limit, params.mip_gap, params.threads, log=hooks.solver_log)
 

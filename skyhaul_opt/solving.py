@@ -23,6 +23,7 @@ from skyhaul_opt.errors import (
 )
 from skyhaul_opt.instance.feasibility import check_sessions_feasible
 from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.logs import MILP, PROGRESS
 from skyhaul_opt.methods import DEFAULT_METHOD, METHODS, Hooks, Method, get_method
 from skyhaul_opt.params import Params
 from skyhaul_opt.result import Result, Status
@@ -108,9 +109,11 @@ def solve(
         Work limits every run is checked against before it builds anything
         (:class:`~skyhaul_opt.workload.WorkLimits`); ``None``: the defaults.
     progress
-        Called with a progress line every few seconds by the methods that search.
+        Called with a progress line every few seconds by the methods that search; ``None``:
+        the ``skyhaul_opt.progress`` logger (:mod:`skyhaul_opt.logs`) at ``INFO``.
     log
-        Called with the MILP's lines about its model.
+        Called with the MILP's lines about its model; ``None``: the ``skyhaul_opt.milp``
+        logger.
     solver_log
         Let the MILP solver print its own log.
     **keywords
@@ -149,7 +152,7 @@ def solve(
     target = entry.default_target(params) if target_lambda is None else target_lambda
     if isinstance(target, bool) or not isinstance(target, int | float) or not 0.0 <= target <= 1.0:
         raise InputError("<argument>", "target_lambda", f"must lie in [0, 1], got {target}")
-    hooks = Hooks(progress=progress, log=log, solver_log=solver_log)
+    hooks = Hooks(progress=progress or PROGRESS.info, log=log or MILP.info, solver_log=solver_log)
     try:
         if entry.check is not None:
             entry.check(instance, params, limits)

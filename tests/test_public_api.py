@@ -119,3 +119,14 @@ def test_to_solution_is_the_file_record(tmp_path):
     res = sk.solve(inst, "two-step")
     sk.write_solution(res.to_solution(), tmp_path / "s.json")
     assert sk.read_solution(tmp_path / "s.json").configuration == res.configuration
+
+
+def test_the_milp_reports_its_model_through_logging(caplog):
+    """Without a ``log`` callable, the MILP's model line goes to the ``skyhaul_opt.milp`` logger."""
+    import logging
+
+    inst = sk.read_instance(ROOT / "instances/paper/exp1-near.json")
+    with caplog.at_level(logging.INFO, logger="skyhaul_opt"):
+        sk.solve(inst, "milp", auto_seed=False)
+    lines = [r.getMessage() for r in caplog.records if r.name == "skyhaul_opt.milp"]
+    assert any(line.startswith("model: ") and "sites" in line for line in lines), lines

@@ -168,7 +168,7 @@ def write_gap_outputs(out: Path, rows, times, context: dict) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from skyhaul_opt.plotting.benchmarks import plot_relay_gaps
+    from skyhaul_opt.benchmarking.plots import plot_relay_gaps
     from skyhaul_opt.plotting.save import save_figure
 
     figure, ax = plt.subplots(figsize=(6, 3.5))

@@ -254,7 +254,7 @@ def write_sim_outputs(out: Path, rows, times, context: dict) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from skyhaul_opt.plotting.benchmarks import plot_relays_cdf, plot_satisfaction_cdf
+    from skyhaul_opt.benchmarking.plots import plot_relays_cdf, plot_satisfaction_cdf
     from skyhaul_opt.plotting.save import save_figure
 
     # the plots draw the rows whose status is ok: mark every verified row so for satisfaction

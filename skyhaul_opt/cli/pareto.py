@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import csv
 import io
-import sys
 from pathlib import Path
 
 from skyhaul_opt.cli.method_flags import flag_value
@@ -58,8 +57,7 @@ def run_pareto(args: argparse.Namespace, instance: Instance, options: dict) -> i
     from skyhaul_opt.tradeoff.pareto import pareto_curve
 
     csv_path, png_path = pareto_targets(args)
-    progress = None if args.quiet else (lambda line: print(line, file=sys.stderr, flush=True))
-    curve = pareto_curve(instance, args.method, options, progress)
+    curve = pareto_curve(instance, args.method, options)  # progress: the logger
     rows = curve.rows()
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=list(rows[0]), lineterminator="\n")
@@ -84,8 +82,8 @@ def _plot(curve, png_path: str) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from skyhaul_opt.plotting.pareto import plot_pareto
     from skyhaul_opt.plotting.save import save_figure
+    from skyhaul_opt.tradeoff.plot import plot_pareto
 
     figure, ax = plt.subplots(figsize=(6, 4))
     try:

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from collections.abc import Sequence
 
+from skyhaul_opt import logs
 from skyhaul_opt.cli.arguments import LAMBDA
 from skyhaul_opt.cli.method_flags import add_method_flags, chosen_method, method_params, work_limits
 from skyhaul_opt.cli.pareto import add_pareto_argument, pareto_targets, run_pareto
@@ -52,23 +54,27 @@ def register(commands: argparse._SubParsersAction, argv: Sequence[str] | None = 
     parser.set_defaults(run=run)
 
 
-def _progress(line: str) -> None:
-    """A long run's progress line, on standard error (``--quiet`` turns it off)."""
-    print(line, file=sys.stderr, flush=True)
-
-
 def run_options(args: argparse.Namespace) -> dict:
     """The keyword arguments of :func:`skyhaul_opt.solve` that the command line sets."""
-    # the MILP's lines go to standard output, or to standard error when that carries the
-    # solution file; so does the solver's log, which is then off
-    stream = sys.stderr if args.output == STDOUT else sys.stdout
+    # the solver's own log is written to standard output, so it is off when that carries the
+    # solution file
     return {
         "params": method_params(args),
         "limits": work_limits(args),
-        "progress": None if args.quiet else _progress,
-        "log": None if args.quiet else (lambda line: print(line, file=stream)),
         "solver_log": not args.quiet and args.output != STDOUT,
     }
+
+
+def shown_lines(args: argparse.Namespace):
+    """Where the run's lines go: progress to standard error, the MILP's to standard output.
+
+    When standard output carries the solution file, the MILP's lines go to standard error
+    too; with ``--quiet`` nothing is shown.
+    """
+    if args.quiet:
+        return contextlib.nullcontext()
+    stream = sys.stderr if args.output == STDOUT else sys.stdout
+    return logs.shown({logs.PROGRESS: sys.stderr, logs.MILP: stream})
 
 
 def run(args: argparse.Namespace) -> int:
@@ -84,9 +90,10 @@ def run(args: argparse.Namespace) -> int:
         check_output_target(write_model, "--write-model")
         check_output_target(f"{write_model}.map.json", "--write-model")
     instance = read_instance(args.instance)
-    if args.pareto is not None:
-        return run_pareto(args, instance, options)
-    result = solve(instance, args.method, target_lambda=args.target_lambda, **options)
+    with shown_lines(args):
+        if args.pareto is not None:
+            return run_pareto(args, instance, options)
+        result = solve(instance, args.method, target_lambda=args.target_lambda, **options)
     # below the target the best verified configuration is written and summarized; the exit
     # says the target was not met (3), with the best lambda and the bound in the message
     if result.solution is not None:

@@ -1,8 +1,8 @@
 """Exact formulations: the DCR MILP (Pyomo model and matrix fast path), grid Steiner bound.
 
 Data flow: :mod:`.grid` (sites, yaws) -> :mod:`.tables` (links, yaw pairs, radios, arcs) ->
-:mod:`.matrix_model` or :mod:`.dcr_pyomo` -> :mod:`.highs_backend` / :mod:`.pyomo_backend` ->
-:mod:`.decode` -> the verifier (:mod:`.milp` runs the whole chain).
+:mod:`.matrix_model` or :mod:`.dcr_pyomo` -> :mod:`skyhaul_opt.mip.highs` or
+:mod:`.pyomo_backend` -> :mod:`.decode` -> the verifier (:mod:`.milp` runs the whole chain).
 """
 
 from skyhaul_opt.formulations.grid import Discretization, GridParameters, discretize

@@ -16,12 +16,12 @@ import numpy as np
 from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
 from skyhaul_opt.errors import SkyhaulError
 from skyhaul_opt.formulations.kinds import APP, SITE
-from skyhaul_opt.formulations.matrix_model import MatrixModel
 from skyhaul_opt.formulations.tables import Tables
 from skyhaul_opt.formulations.variant import Variant, terminals
 from skyhaul_opt.geometry import serving_radio
 from skyhaul_opt.instance.model import GS_ID
 from skyhaul_opt.instance.naming import relay_namer
+from skyhaul_opt.mip.model import MatrixModel
 
 ON = 0.5  # binary threshold
 FLOW_EPS = 1e-7

@@ -13,8 +13,8 @@ from pathlib import Path
 
 from skyhaul_opt.fileio import dumps_json
 from skyhaul_opt.formulations.dcr_pyomo import node_names, yaw_labels
-from skyhaul_opt.formulations.matrix_model import MatrixModel
 from skyhaul_opt.formulations.tables import Tables
+from skyhaul_opt.mip.model import MatrixModel
 from skyhaul_opt.safe_output import atomic_write_text
 
 

@@ -25,11 +25,11 @@ from skyhaul_opt.configuration.model import Configuration, SolverOutput
 from skyhaul_opt.errors import InputError, NoSolutionError, ProvenInfeasibleError
 from skyhaul_opt.formulations.decode import FormulationError, decode, warm_start
 from skyhaul_opt.formulations.grid import Discretization, GridParameters, discretize
-from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model
 from skyhaul_opt.formulations.matrix_model import build_matrix_model
 from skyhaul_opt.formulations.tables import build_tables
 from skyhaul_opt.formulations.variant import Variant
 from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.mip.highs import SolverSettings, solve_matrix_model
 from skyhaul_opt.verifier import verify
 from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits, check_grid, check_tables
 

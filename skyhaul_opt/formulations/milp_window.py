@@ -26,11 +26,11 @@ import numpy as np
 from skyhaul_opt.configuration.model import Configuration
 from skyhaul_opt.errors import InputError, NoSolutionError
 from skyhaul_opt.formulations.decode import FormulationError
-from skyhaul_opt.formulations.highs_backend import SolverSettings
 from skyhaul_opt.formulations.milp import MilpOptions, solve_milp
 from skyhaul_opt.formulations.window_grid import Window, fixed_routes, window_discretization
 from skyhaul_opt.heuristics.clock import RunClock
 from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.mip.highs import SolverSettings
 from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits
 
 # Windows narrower than this (m) are widened: a few lattice steps must fit in them.

@@ -15,7 +15,7 @@ from pyomo.opt import SolverStatus, TerminationCondition
 
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.formulations.dcr_pyomo import PyomoDCR, pyomo_values, set_pyomo_values
-from skyhaul_opt.formulations.highs_backend import MilpOutcome, SolverSettings, _state
+from skyhaul_opt.mip.highs import MilpOutcome, SolverSettings, _state
 
 # Option names of common solvers for time limit, relative gap and threads.
 _OPTION_NAMES = {

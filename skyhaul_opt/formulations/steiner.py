@@ -20,13 +20,12 @@ import numpy as np
 
 from skyhaul_opt.configuration.model import PathShare, SolverOutput
 from skyhaul_opt.errors import NoSolutionError
-from skyhaul_opt.formulations.binary_program import BinaryProgram
 from skyhaul_opt.formulations.grid import Discretization, GridParameters, discretize
-from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model
-from skyhaul_opt.formulations.variant import ColumnLayout
 from skyhaul_opt.heuristics.orient_all import orient_configuration
 from skyhaul_opt.instance.model import GS_ID, Instance
 from skyhaul_opt.instance.naming import relay_namer
+from skyhaul_opt.mip.binary import BinaryProgram
+from skyhaul_opt.mip.highs import SolverSettings, solve_matrix_model
 from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits, check_grid, check_tables
 
 
@@ -133,8 +132,7 @@ def grid_steiner(
         add([(u0 + p, 1.0) for p in range(n_sites)], -np.inf, instance.max_relays)
 
     program.cost[:n_sites] = 1.0
-    layout = ColumnLayout(z=0, x=x0, g=count, lam=None, w=None, v=None, count=count)
-    outcome = solve_matrix_model(program.model(layout), settings or SolverSettings())
+    outcome = solve_matrix_model(program.model(), settings or SolverSettings())
     paths: dict[str, list[str]] = {}
     relays = None
     used = np.zeros(0, dtype=int)

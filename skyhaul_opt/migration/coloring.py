@@ -22,9 +22,9 @@ from dataclasses import dataclass
 import networkx as nx
 import numpy as np
 
-from skyhaul_opt.formulations.binary_program import BinaryProgram
-from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model
 from skyhaul_opt.migration.conflicts import ConflictGraph
+from skyhaul_opt.mip.binary import BinaryProgram
+from skyhaul_opt.mip.highs import SolverSettings, solve_matrix_model
 
 STAY = "STAY"
 EXACT_LIMIT = 60

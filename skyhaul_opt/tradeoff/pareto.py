@@ -34,6 +34,7 @@ from skyhaul_opt.errors import InputError, NoSolutionError, SkyhaulError, Target
 from skyhaul_opt.heuristics.best_lambda import highest_reachable
 from skyhaul_opt.heuristics.clock import RunClock
 from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.logs import PROGRESS
 from skyhaul_opt.solving import solve
 
 #: Width of the final bracket of the bisection on the target.
@@ -138,7 +139,7 @@ def pareto_curve(
         or parameters by name (e.g. its time limit, which bounds each run), ``limits``, and
         the ``progress`` and ``log`` hooks.
     progress
-        Called with one line per point (``None``: silent).
+        Called with one line per point (``None``: the ``skyhaul_opt.progress`` logger).
 
     Returns
     -------
@@ -155,6 +156,7 @@ def pareto_curve(
     if method not in PARETO_METHODS:
         raise InputError("<argument>", "--method", f"--pareto takes {', '.join(PARETO_METHODS)}")
     options = dict(options or {})
+    progress = progress or PROGRESS.info
     runs = _Runs(instance, method, options)
     top_relays, top = _top(instance, method, options)
     found: list[tuple[Configuration, float, str, bool] | None] = []
@@ -176,12 +178,10 @@ def pareto_curve(
                 level, (configuration, lam) = best
                 candidates.append((configuration, lam, f"{method} at lambda {level:.4f}", False))
         found.append(max(candidates, key=lambda c: c[1]) if candidates else None)
-        if progress is not None:
-            lam = found[-1][1] if found[-1] else 0.0
-            progress(f"pareto: {budget} relays: lambda {lam:.4f} ({budget + 1}/{top_relays + 1})")
+        lam = found[-1][1] if found[-1] else 0.0
+        progress(f"pareto: {budget} relays: lambda {lam:.4f} ({budget + 1}/{top_relays + 1})")
     found.append(top)
-    if progress is not None:
-        progress(f"pareto: {top_relays} relays: lambda {top[1]:.4f} (the method's own solve)")
+    progress(f"pareto: {top_relays} relays: lambda {top[1]:.4f} (the method's own solve)")
     return _monotone(method, found)
 
 

@@ -11,13 +11,13 @@ import pytest
 
 from skyhaul_opt.benchmarking import gap, sim
 from skyhaul_opt.benchmarking.gap_report import gap_markdown, write_gap_outputs
-from skyhaul_opt.benchmarking.sim_report import sim_markdown, write_sim_outputs
-from skyhaul_opt.benchmarking.summary import fmt, mean, median, number, values
-from skyhaul_opt.plotting.benchmarks import (
+from skyhaul_opt.benchmarking.plots import (
     plot_relay_gaps,
     plot_relays_cdf,
     plot_satisfaction_cdf,
 )
+from skyhaul_opt.benchmarking.sim_report import sim_markdown, write_sim_outputs
+from skyhaul_opt.benchmarking.summary import fmt, mean, median, number, values
 
 CONTEXT = {
     "suite": "tiny",

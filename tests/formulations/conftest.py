@@ -7,11 +7,11 @@ import pytest
 
 from skyhaul_opt.formulations.decode import decode
 from skyhaul_opt.formulations.grid import Discretization, GridParameters, uniform_yaws
-from skyhaul_opt.formulations.highs_backend import SolverSettings, solve_matrix_model
 from skyhaul_opt.formulations.matrix_model import build_matrix_model
 from skyhaul_opt.formulations.tables import build_tables
 from skyhaul_opt.formulations.variant import Variant
 from skyhaul_opt.instance import instance_from_document
+from skyhaul_opt.mip.highs import SolverSettings, solve_matrix_model
 from skyhaul_opt.verifier import verify
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import highspy
 import numpy as np
@@ -12,9 +13,9 @@ import pytest
 from skyhaul_opt.configuration import Configuration, NodePose, PathShare
 from skyhaul_opt.errors import InputError, NoSolutionError
 from skyhaul_opt.formulations import GridParameters, MilpOptions, solve_milp
-from skyhaul_opt.formulations.highs_backend import SolverSettings
 from skyhaul_opt.heuristics import solve_min_drone, solve_orient
 from skyhaul_opt.instance import instance_from_document
+from skyhaul_opt.mip.highs import SolverSettings
 from skyhaul_opt.verifier import verify
 
 COARSE = GridParameters(
@@ -211,7 +212,11 @@ def test_a_warm_started_run_stopped_by_the_time_limit_keeps_its_incumbent(paper_
 
 @pytest.mark.parametrize("build", ["matrix", "pyomo"])
 def test_highs_really_receives_the_warm_start(paper_instances, capfd, build):
-    """HiGHS's own log says the MIP start is feasible, on both build paths."""
+    """HiGHS's own log says the MIP start is feasible, on both build paths.
+
+    HiGHS up to 1.16.0 writes "MIP start solution is feasible"; 1.16.1 "Assessing feasibility
+    of MIP solution ...: feasible".
+    """
     instance = paper_instances["exp1-far"]
     seed = _single_relay_seed(instance)
     settings = SolverSettings(threads=1, log=True)
@@ -219,7 +224,9 @@ def test_highs_really_receives_the_warm_start(paper_instances, capfd, build):
         instance, 0.75, MilpOptions(grid=COARSE, seeds=(seed,), settings=settings, build=build)
     )
     log = capfd.readouterr().out
-    assert "MIP start solution is feasible" in log
+    assert "MIP start solution is feasible" in log or re.search(
+        r"Assessing feasibility of MIP solution .*: feasible", log
+    ), log
     assert out.statistics["objective"] == 1
 
 
@@ -244,10 +251,10 @@ def test_the_lower_bound_floor_keeps_the_optimum(name, build, paper_instances):
 def test_a_floor_is_a_constraint_of_the_model(paper_instances):
     """The floor row is really in the model: a floor above the optimum makes it worse."""
     from skyhaul_opt.formulations.grid import discretize
-    from skyhaul_opt.formulations.highs_backend import solve_matrix_model
     from skyhaul_opt.formulations.matrix_model import build_matrix_model
     from skyhaul_opt.formulations.tables import build_tables
     from skyhaul_opt.formulations.variant import Variant
+    from skyhaul_opt.mip.highs import solve_matrix_model
 
     instance = paper_instances["exp1-near"]
     tables = build_tables(instance, discretize(instance, COARSE), 1.0, None)

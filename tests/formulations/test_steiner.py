@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from skyhaul_opt.formulations.highs_backend import SolverSettings
 from skyhaul_opt.formulations.steiner import grid_steiner
+from skyhaul_opt.mip.highs import SolverSettings
 
 ROOT = Path(__file__).resolve().parents[2]
 

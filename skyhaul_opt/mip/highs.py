@@ -1,4 +1,4 @@
-"""Solve a :class:`~.matrix_model.MatrixModel` with HiGHS through highspy.
+"""Solve a :class:`~.model.MatrixModel` with HiGHS through highspy.
 
 HiGHS keeps one thread scheduler per process; changing the thread count between solves
 fails unless the scheduler is reset first (DESIGN §8), which this module does.
@@ -17,7 +17,7 @@ from pathlib import Path
 import highspy
 import numpy as np
 
-from skyhaul_opt.formulations.matrix_model import MatrixModel
+from skyhaul_opt.mip.model import MatrixModel
 from skyhaul_opt.safe_output import atomic_write_with
 
 # HiGHS keeps one global thread scheduler, sized by the first run; a run asking for another

@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from skyhaul_opt.formulations.binary_program import BinaryProgram
-from skyhaul_opt.formulations.highs_backend import (
+from skyhaul_opt.mip.binary import BinaryProgram
+from skyhaul_opt.mip.highs import (
     UNPROVEN,
     SolverSettings,
     _trusted,

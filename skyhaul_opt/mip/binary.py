@@ -1,19 +1,19 @@
 """Small all-binary minimization programs written row by row (grid Steiner, colouring).
 
-The DCR model assembles its rows in vectorized blocks (:mod:`.matrix_model`); the small
-auxiliary programs read better one row at a time. Both end as a :class:`~.matrix_model.
-MatrixModel` and are solved by :func:`~.highs_backend.solve_matrix_model`.
+The DCR model assembles its rows in vectorized blocks (:class:`~.model.RowBlocks`); the small
+auxiliary programs read better one row at a time. Both end as a :class:`~.model.MatrixModel`
+and are solved by :func:`~.highs.solve_matrix_model`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 from scipy.sparse import coo_matrix
 
-from skyhaul_opt.formulations.matrix_model import MatrixModel
-from skyhaul_opt.formulations.variant import ColumnLayout
+from skyhaul_opt.mip.model import MatrixModel
 
 
 class BinaryProgram:
@@ -49,13 +49,11 @@ class BinaryProgram:
         self._lower.append(lower)
         self._upper.append(upper)
 
-    def model(self, layout: ColumnLayout | None = None) -> MatrixModel:
-        """The program as a :class:`MatrixModel` (``layout`` names the column families)."""
+    def model(self, columns: Any = None) -> MatrixModel:
+        """The program as a :class:`MatrixModel` (``columns``: the caller's column layout)."""
         count = self.count
         matrix = coo_matrix((self._vals, (self._rows, self._cols)), shape=(self.rows, count))
         return MatrixModel(
-            columns=layout
-            or ColumnLayout(z=0, x=0, g=count, lam=None, w=None, v=None, count=count),
             cost=self.cost,
             lower=np.zeros(count),
             upper=np.ones(count),
@@ -65,4 +63,5 @@ class BinaryProgram:
             row_upper=np.array(self._upper, dtype=float),
             row_blocks={},
             sense="min",
+            columns=columns,
         )
