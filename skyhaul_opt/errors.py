@@ -6,6 +6,8 @@ code, never a traceback. Anything else that escapes is a bug and keeps its trace
 
 from __future__ import annotations
 
+from typing import Any
+
 
 class SkyhaulError(Exception):
     """Base class of every error the toolkit reports to a user."""
@@ -84,8 +86,9 @@ class TargetNotMetError(NoSolutionError):
     def __init__(self, message: str, output=None) -> None:
         super().__init__(message)
         self.output = output
-        self.solution = None
-        self.report = None
+        # set by skyhaul_opt.solve: a Solution and a VerificationReport (higher layers)
+        self.solution: Any = None
+        self.report: Any = None
 
     def __reduce__(self):
         # picklable across a process pool: the verified parts travel with it

@@ -98,6 +98,9 @@ class Method:
         ``prepare(instance, target_lambda, params, hooks, solve) -> params``, run after the
         checks and before the method: the MILP adds the built-in heuristics' configurations
         as seeds, each obtained through ``solve`` (so verified).
+    exact
+        Whether the method solves a program on a grid (the MILP and its Steiner bound)
+        rather than being a heuristic or a baseline.
     """
 
     name: str
@@ -108,6 +111,7 @@ class Method:
     measures_lambda: bool = False
     check: Callable[[Instance, Any, WorkLimits], None] | None = None
     prepare: Callable[..., Any] | None = None
+    exact: bool = False
 
     def maximizes_lambda(self, params: Params) -> bool:
         """Whether this run measures ``lambda`` instead of reaching a target with fewest relays."""
@@ -272,7 +276,7 @@ def _milp_seeds(instance: Instance, target_lambda: float, params, hooks: Hooks, 
         return params
     seeds = []
     progress = hooks.progress
-    runs = (
+    runs: tuple[tuple[str, float | None, dict[str, Any]], ...] = (
         ("min-drone", 0.0, {}),
         (
             "two-step",
@@ -357,6 +361,7 @@ METHODS: dict[str, Method] = {
             MilpParams,
             MilpStatistics,
             prepare=_milp_seeds,
+            exact=True,
         ),
         Method(
             "milp-steiner",
@@ -365,6 +370,7 @@ METHODS: dict[str, Method] = {
             MilpSteinerParams,
             MilpStatistics,
             measures_lambda=True,
+            exact=True,
         ),
     )
 }

@@ -197,6 +197,18 @@ class Params:
         InputError
             For a name that is no parameter of ``cls`` (the message lists the accepted ones)
             or a value out of range.
+
+        Examples
+        --------
+        >>> from skyhaul_opt import MilpParams, TwoStepParams
+        >>> TwoStepParams.from_keywords({"yaw_step_deg": 5.0, "refine": False})
+        TwoStepParams(budget=None, yaw_step_deg=5.0, refine=False, time_limit=None)
+        >>> MilpParams.from_keywords({"ring_step_m": 25}).grid.ring_step_m
+        25
+        >>> TwoStepParams.from_keywords({"ring_step_m": 25})
+        Traceback (most recent call last):
+        ...
+        skyhaul_opt.errors.InputError: <argument>: ring_step_m: is not a parameter of ...
         """
         params = cls() if base is None else base
         paths = {path[-1]: path for path, _ in flat_fields(cls)}

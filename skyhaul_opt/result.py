@@ -81,6 +81,18 @@ class Result:
         The verifier's report on the configuration (``None`` without one).
     message
         One line: why the run ended without meeting the target (empty when it met it).
+
+    Examples
+    --------
+    >>> import skyhaul_opt as sk
+    >>> res = sk.solve(sk.read_instance("instances/paper/exp1-far.json"), "two-step")
+    >>> res.status, res.feasible, res.relays, res.statistics.radial_relays
+    (<Status.FEASIBLE: 'feasible'>, True, 6, 6)
+    >>> print(res.summary().splitlines()[2])
+    relays    6
+    >>> low = sk.solve(res.instance, "min-drone", target_lambda=1.0)
+    >>> low.status, low.configuration
+    (<Status.NO_SOLUTION: 'no solution'>, None)
     """
 
     instance: Instance

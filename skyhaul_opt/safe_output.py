@@ -270,7 +270,7 @@ def atomic_write_text(
 
 def atomic_write_with(
     target: str | os.PathLike[str],
-    writer: Callable[[Path], None],
+    writer: Callable[[Path], object],
     *,
     option: str = "",
     allow_stdout: bool = False,

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any, TypeVar
 
 import pydantic
@@ -125,11 +125,11 @@ def field_path(location: Sequence[int | str]) -> str:
     return text
 
 
-def describe_error(error: dict[str, Any]) -> str:
+def describe_error(error: Mapping[str, Any]) -> str:
     """The problem part of one pydantic error, in the toolkit's words."""
     kind = error["type"]
     context = error.get("ctx", {})
-    value = error.get("input")
+    value: Any = error.get("input")  # any JSON value
     got = f"got {show_value(value)}"
     bounds = {
         "greater_than": ("> ", "gt"),

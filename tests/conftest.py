@@ -6,6 +6,8 @@ import copy
 import json
 import os
 import stat
+import subprocess
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -17,6 +19,33 @@ from skyhaul_opt.instance import read_instance
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT / "instances" / "paper"
 PAPER_NAMES = ("exp1-near", "exp1-far", "exp2", "exp3-before", "exp3-after")
+SKYHAUL_COMMAND = (sys.executable, "-m", "skyhaul_opt")
+
+
+@pytest.fixture(scope="session")
+def skyhaul() -> Callable[..., subprocess.CompletedProcess[str]]:
+    """``run(*args, cwd=None, timeout=300, input=None)``: ``skyhaul ARGS`` in a new process.
+
+    It runs ``python -m skyhaul_opt`` with the running interpreter, so it needs no console
+    script on PATH and never skips (``tests/cli/test_commands.py`` checks the script itself).
+    Without ``input`` the command's stdin is ``/dev/null``, so a read of stdin cannot hang.
+    """
+
+    def run(
+        *args: object, cwd: Path | None = None, timeout: float = 300, input: str | None = None
+    ) -> subprocess.CompletedProcess[str]:
+        return subprocess.run(
+            [*SKYHAUL_COMMAND, *map(str, args)],
+            capture_output=True,
+            text=True,
+            cwd=cwd,
+            timeout=timeout,
+            input=input,
+            stdin=subprocess.DEVNULL if input is None else None,
+            check=False,
+        )
+
+    return run
 
 
 @pytest.fixture(scope="session")

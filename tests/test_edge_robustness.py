@@ -100,8 +100,7 @@ def test_the_milp_on_a_coarse_grid_keeps_its_verdict_under_perturbation():
     # whose combos the tables must not offer
     grid = GridParameters(ring_step_m=100.0, angle_step_deg=30.0, segment_step_m=100.0, yaw_count=4)
     result = solve(instance, "milp", params=MilpParams(grid=grid), auto_seed=False)
-    if not result.feasible:
-        pytest.skip(f"milp: {result.message}")
+    assert result.feasible, f"milp: {result.message}"  # a verdict to perturb, not a skip
     solution, report = result.solution, result.report
     rng = np.random.default_rng(0)
     for _ in range(5):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import time
 
 import pytest
 
@@ -14,14 +15,16 @@ from skyhaul_opt.instance import instance_from_document
 
 def test_min_drone_solution_records_method_target_metrics_and_time(paper_instances):
     """The solution carries the verifier's metrics and the solver's statistics."""
+    begin = time.perf_counter()
     result = solve(paper_instances["exp1-far"], "min-drone")
+    wall = time.perf_counter() - begin
     assert result.status is Status.FEASIBLE and result.feasible and result.message == ""
     solution, report = result.solution, result.report
     assert solution.method == "min-drone" and solution.target_lambda == 0.0
     assert solution.metrics["lambda"] == pytest.approx(report.lam)
     assert solution.metrics["relays"] == 0
     assert set(solution.metrics["throughput_mbps"]) == {"APP1", "APP2"}
-    assert solution.statistics["solve_seconds"] >= 0
+    assert solution.statistics["solve_seconds"] <= wall  # seconds (not ms), part of the call
     assert result.to_solution() is solution
     result.raise_for_status()  # met the target: nothing to raise
 

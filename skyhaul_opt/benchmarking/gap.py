@@ -27,9 +27,16 @@ from skyhaul_opt.benchmarking.runner import TaskResult
 from skyhaul_opt.benchmarking.tasks import MethodRun, run_method
 from skyhaul_opt.bounds import chain_lower_bound
 from skyhaul_opt.instance import read_instance
+from skyhaul_opt.methods import METHODS
 
-MIN_RELAY_METHODS = ("two-step", "air-part", "maxcap", "lns")
-MEASURING_METHODS = ("steiner-mst", "min-drone")
+# every heuristic and baseline of the registry, in its order: those that minimize relays at
+# lambda = 1 (two-step, air-part, maxcap, lns), then those that measure their lambda
+MIN_RELAY_METHODS = tuple(
+    m.name for m in METHODS.values() if not m.exact and not m.maximizes_lambda(m.params())
+)
+MEASURING_METHODS = tuple(
+    m.name for m in METHODS.values() if not m.exact and m.maximizes_lambda(m.params())
+)
 FIELDS = (
     "instance",
     "apps",

@@ -21,6 +21,13 @@ BOUND_NOTES = (
 )
 
 
+def _filled(cell: str | float) -> float:
+    """A CSV cell that the caller checked is non-empty, as a float."""
+    value = number(cell)
+    assert value is not None  # only an empty cell reads as None
+    return value
+
+
 def _by_method(rows: Sequence[dict]) -> dict[str, list[dict]]:
     out: dict[str, list[dict]] = {}
     for row in rows:
@@ -104,7 +111,7 @@ def gap_markdown(rows: Sequence[dict], times: Sequence[dict], context: dict) -> 
     else:
         lines.append("None: every instance is solved to proven optimality on its grid.")
     chain_ok = all(
-        number(r["chain_bound"]) <= number(r["relays"])
+        _filled(r["chain_bound"]) <= _filled(r["relays"])
         for r in rows
         if r["status"] == "ok"
         and r["chain_bound"]
@@ -113,19 +120,19 @@ def gap_markdown(rows: Sequence[dict], times: Sequence[dict], context: dict) -> 
         and r["method"] != "steiner-mst"
     )
     steiner_ok = all(
-        number(r["grid_steiner"]) <= number(r["milp_relays"])
+        _filled(r["grid_steiner"]) <= _filled(r["milp_relays"])
         for r in milp_rows
         if r["grid_steiner"] and r["milp_relays"] and r["grid_steiner_status"] == "optimal"
     )
     below = sum(
         1
         for r in proven
-        if r["steiner_mst_relays"] and number(r["steiner_mst_relays"]) < number(r["milp_relays"])
+        if r["steiner_mst_relays"] and _filled(r["steiner_mst_relays"]) < _filled(r["milp_relays"])
     )
     above = sum(
         1
         for r in proven
-        if r["steiner_mst_relays"] and number(r["steiner_mst_relays"]) > number(r["milp_relays"])
+        if r["steiner_mst_relays"] and _filled(r["steiner_mst_relays"]) > _filled(r["milp_relays"])
     )
     lines += [
         "",

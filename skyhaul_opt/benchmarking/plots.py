@@ -35,12 +35,12 @@ def _cdf(rows: Sequence[dict], column: str, scale: float, ax: Axes | None, xlabe
     methods = [m for m in METHOD_COLOURS if any(r["method"] == m for r in rows)]
     for method in methods:
         for k, size in enumerate(sizes):
-            values = [
+            cells = [
                 number(r[column])
                 for r in rows
                 if r["method"] == method and int(r["apps"]) == size and r["status"] == "ok"
             ]
-            values = np.sort([v * scale for v in values if v is not None])
+            values = np.sort([v * scale for v in cells if v is not None])
             if len(values) == 0:
                 continue
             ax.step(

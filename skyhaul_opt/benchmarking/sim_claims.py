@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import cast
 
 from skyhaul_opt.benchmarking.sim_figures import (
     LAMBDA_TOLERANCE,
@@ -71,7 +72,7 @@ def _steiner_claim(rows: Sequence[dict], size: int) -> ClaimFigure:
         STEINER_CLAIM,
         size,
         f"{fmt(paper, 0)} %" if paper else "-",
-        percent(None if not mine else 100 * median(mine)),
+        percent(None if not mine else 100 * cast(float, median(mine))),  # non-empty: a float
         len(mine),
         "instances where Steiner-MST returned a verified configuration",
     )

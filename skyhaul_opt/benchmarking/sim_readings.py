@@ -21,6 +21,7 @@ import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import cast
 
 from skyhaul_opt.benchmarking.run_folder import read_results, recorded_context
 from skyhaul_opt.benchmarking.sim import FIELDS, METHODS
@@ -42,6 +43,7 @@ def _evenly_spaced(layout: RadioLayout) -> bool:
     if not layout.count:
         return False
     even = RadioLayout.equally_spaced(layout.count).offsets
+    assert layout.offsets is not None and even is not None  # both have a radio count
     return all(math.isclose(a, b, abs_tol=1e-9) for a, b in zip(layout.offsets, even, strict=True))
 
 
@@ -76,7 +78,7 @@ def gs_reading(instances: Sequence[Instance]) -> str:
         return f"unlimited: every session its own aligned GS radio ({len(layouts)} instances)"
     if unlimited:
         return f"mixed: unlimited GS on {unlimited}, GS radios on {len(layouts) - unlimited}"
-    counts = [layout.count for layout in layouts]
+    counts = cast("list[int]", [layout.count for layout in layouts])  # none is unlimited
     spaced = " evenly spaced" if all(_evenly_spaced(layout) for layout in layouts) else ""
     span = f"{min(counts)}-{max(counts)}" if min(counts) < max(counts) else f"{counts[0]}"
     extras = {c - _needed(i) for c, i in zip(counts, instances, strict=True)}
@@ -173,7 +175,7 @@ def _row(cells: Sequence[object]) -> str:
     return "| " + " | ".join(str(c) for c in cells) + " |"
 
 
-def _table(header: Sequence[str], body: list[Sequence[object]]) -> list[str]:
+def _table(header: Sequence[str], body: Sequence[Sequence[object]]) -> list[str]:
     return [_row(header), "|" + "---|" * len(header), *(_row(cells) for cells in body)]
 
 

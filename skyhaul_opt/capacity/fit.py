@@ -204,9 +204,15 @@ def fit_profile(
         r2_weighted = 1.0 - np.sum(weights * residual**2) / np.sum(weights * (y - mean_w) ** 2)
         r2 = 1.0 - np.sum(residual**2) / np.sum((y - y.mean()) ** 2)
     relative = residual / np.maximum(np.abs(fitted), 1e-9)
+    a, b, c, d, e, f = (float(v) for v in beta)  # the six columns of the design matrix
     profile = RadioProfile(
         name,
-        *(float(v) for v in beta),
+        a,
+        b,
+        c,
+        d,
+        e,
+        f,
         threshold=threshold,
         cap=cap,
         description=f"fitted by skyhaul capacity fit to {used} samples from {source}",

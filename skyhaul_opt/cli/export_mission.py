@@ -6,6 +6,7 @@ import argparse
 import datetime as dt
 import math
 import sys
+from typing import TYPE_CHECKING
 
 from skyhaul_opt import limits
 from skyhaul_opt.cli.arguments import MAX_LENGTH_M, real
@@ -15,6 +16,9 @@ from skyhaul_opt.migration import read_plan
 from skyhaul_opt.missions import Home, MissionOptions, export_missions, parse_utc, write_export
 from skyhaul_opt.missions.build import MIN_MARGIN_S
 from skyhaul_opt.missions.export import MIN_FENCE_MARGIN_M, check_export_folder
+
+if TYPE_CHECKING:
+    from skyhaul_opt.missions.build import Sync
 
 MAX_MARGIN_S = 3600.0  # an hour of slack per phase is already far more than any autopilot needs
 
@@ -91,7 +95,9 @@ def run(args: argparse.Namespace) -> int:
     instance = read_instance(args.instance)
     plan = read_plan(args.plan)
     start = parse_utc(args.start_utc) if args.start_utc else None
-    sync = args.sync or ("utc" if start is not None and args.firmware == "ardupilot" else "hold")
+    sync: Sync = args.sync or (
+        "utc" if start is not None and args.firmware == "ardupilot" else "hold"
+    )
     options = MissionOptions(
         firmware=args.firmware,
         sync=sync,

@@ -185,6 +185,18 @@ def read_solution(path: str | os.PathLike[str]) -> Solution:
     ------
     InputError
         With a one-line message naming the file, the field path and the problem.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import skyhaul_opt as sk
+    >>> inst = sk.read_instance("instances/paper/exp1-near.json")
+    >>> res = sk.solve(inst, "two-step")
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     sk.write_solution(res.to_solution(), f"{folder}/s.json")
+    ...     back = sk.read_solution(f"{folder}/s.json")
+    >>> back.configuration == res.configuration, back.method
+    (True, 'two-step')
     """
     return solution_from_document(read_json(path), source=Path(path).name)
 
@@ -201,6 +213,17 @@ def write_solution(
     ``path``, ``option`` (the command-line option that named it, for messages) and
     ``allow_stdout`` (whether ``"-"`` means standard output) are those of
     :func:`skyhaul_opt.safe_output.atomic_write_text`.
+
+    Examples
+    --------
+    >>> import json, tempfile
+    >>> import skyhaul_opt as sk
+    >>> res = sk.solve(sk.read_instance("instances/paper/exp1-near.json"), "min-drone")
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     sk.write_solution(res.to_solution(), f"{folder}/s.json")
+    ...     document = json.load(open(f"{folder}/s.json"))
+    >>> document["method"], document["metrics"]["feasible"]
+    ('min-drone', True)
     """
     text = dumps_json(solution_document(solution))
     atomic_write_text(path, text, option=option, allow_stdout=allow_stdout)

@@ -81,7 +81,8 @@ def node_names(tables: Tables) -> list[str]:
 
 def yaw_labels(tables: Tables) -> list[int]:
     """Local index ``o`` of every yaw variable within its node's yaw set."""
-    labels, seen = [], defaultdict(int)
+    labels: list[int] = []
+    seen: defaultdict[int, int] = defaultdict(int)
     for node in tables.yaw_node:
         labels.append(seen[int(node)])
         seen[int(node)] += 1

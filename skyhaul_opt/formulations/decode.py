@@ -126,7 +126,7 @@ def decode(
         tables.sessions[s].id: tuple(PathShare(tuple(names[n] for n in p), f) for p, f in shares)
         for s, shares in node_paths.items()
     }
-    neighbour = {}
+    neighbour: dict[int, int] = {}
     for shares in node_paths.values():
         for path, _ in shares:
             first, last = path[0], path[-1]

@@ -201,11 +201,13 @@ def _capacity(b: _Build, rows: RowBlocks) -> None:
     tables, variant, cols = b.tables, b.variant, b.cols
     demand = np.array([s.demand for s in tables.sessions])[tables.arc_session]
     if b.budget and not variant.splittable:
+        assert cols.w is not None  # the budget variant has w columns unless splittable
         load_cols = np.arange(len(b.x_index)) + cols.w
         load_vals = -demand
     elif b.budget:
         load_cols, load_vals = b.x_index, -demand
     else:
+        assert variant.target is not None  # not the budget variant
         load_cols, load_vals = b.x_index, -variant.target * demand
     rows.block(
         "capacity",
@@ -223,6 +225,7 @@ def _linearized_load(b: _Build, rows: RowBlocks) -> None:
     if not b.budget or b.variant.splittable:
         return
     cols, x_index = b.cols, b.x_index
+    assert cols.w is not None  # the budget variant has w columns unless splittable
     n_x = len(x_index)
     w_index = np.arange(n_x) + cols.w
     r = np.arange(n_x)

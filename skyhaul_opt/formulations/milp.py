@@ -257,6 +257,7 @@ def solve_milp(
         start = warm_start(tables, matrix, variant, seeds[0][0], seeds[0][1])
 
     if build == "pyomo":
+        assert built is not None  # built above for the pyomo build
         from skyhaul_opt.formulations.pyomo_backend import solve_pyomo
 
         if options.write_model:

@@ -193,6 +193,7 @@ class MilpWindows:
         for window in relay_windows(incumbent, self.settings):
             seconds = self.settings.seconds
             if clock.deadline is not None:
+                assert clock.time_limit is not None  # a deadline comes from a time limit
                 seconds = min(seconds, clock.time_limit - clock.elapsed())
             if clock.expired() or seconds < MIN_WINDOW_S:
                 return None

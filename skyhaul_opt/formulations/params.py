@@ -8,6 +8,7 @@ Each field declares its default, unit, range and ``skyhaul solve`` flag
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.configuration.model import Configuration
@@ -19,7 +20,7 @@ MAX_THREADS = 256
 BUILDS = ("matrix", "pyomo")
 
 
-def solver_time_limit() -> object:
+def solver_time_limit() -> Any:
     """The MILP solver's ``time_limit``."""
     return parameter(
         None,
@@ -31,12 +32,12 @@ def solver_time_limit() -> object:
     )
 
 
-def mip_gap() -> object:
+def mip_gap() -> Any:
     """The relative gap at which the solver stops."""
     return parameter(None, help="relative gap to stop at, in [0, 1]", minimum=0.0, maximum=1.0)
 
 
-def threads() -> object:
+def threads() -> Any:
     """The solver's threads."""
     return parameter(
         None, help="solver threads (default: the solver's)", minimum=1, maximum=MAX_THREADS,

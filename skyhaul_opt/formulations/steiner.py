@@ -134,11 +134,12 @@ def grid_steiner(
     program.cost[:n_sites] = 1.0
     outcome = solve_matrix_model(program.model(), settings or SolverSettings())
     paths: dict[str, list[str]] = {}
+    node_paths: dict[str, list[int]] = {}
     relays = None
     used = np.zeros(0, dtype=int)
     if outcome.values is not None:
         x = outcome.values[x0:]
-        used_nodes = set()
+        used_nodes: set[int] = set()
         for s, session in enumerate(sessions):
             app = app_node[session.app]
             source, sink = (app, 0) if session.direction == "upstream" else (0, app)
@@ -147,13 +148,13 @@ def grid_steiner(
             while node_path[-1] != sink:
                 node_path.append(nxt[node_path[-1]])
             used_nodes.update(v for v in node_path if v >= first_site)
-            paths[session.id] = node_path
+            node_paths[session.id] = node_path
         used = np.array(sorted(used_nodes), dtype=int)
         relays = len(used)
         names = {0: GS_ID, **{i: a.id for i, a in enumerate(instance.applications, start=1)}}
         name = relay_namer(instance)
         names.update({int(v): name(k) for k, v in enumerate(used, start=1)})
-        paths = {sid: [names[v] for v in p] for sid, p in paths.items()}
+        paths = {sid: [names[v] for v in p] for sid, p in node_paths.items()}
     return SteinerResult(
         status=outcome.status,
         relays=relays,

@@ -98,8 +98,8 @@ def layout_columns(tables: Tables, variant: Variant) -> ColumnLayout:
 
 def fleet_limit(tables: Tables, variant: Variant, relay_limit: int | None) -> int | None:
     """The most relays allowed: the fleet, the budget and any known bound, whichever is least."""
-    limits = [tables.instance.max_relays, variant.budget, relay_limit]
-    limits = [v for v in limits if v is not None]
+    given = [tables.instance.max_relays, variant.budget, relay_limit]
+    limits = [v for v in given if v is not None]
     return min(limits) if limits else None
 
 

@@ -97,7 +97,9 @@ def window_discretization(
 
     layout = instance.relay_radios
     free = uniform_yaws(layout, yaw_count)
-    near = Window(window.centre, 2 * window.radius).contains(fixed) if len(fixed) else []
+    near: np.ndarray | list[bool] = (
+        Window(window.centre, 2 * window.radius).contains(fixed) if len(fixed) else []
+    )
     site_yaws = [free.copy() for _ in points]
     for relay, turns in zip(incumbent.relays, near, strict=True):
         base = free if turns else np.zeros(0)

@@ -9,6 +9,8 @@ with ``q``, every link's capacity being at least as high.
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
 
 from skyhaul_opt.formulations.kinds import GS
@@ -66,7 +68,8 @@ def dominated_yaws(layout: RadioLayout, bearings: np.ndarray, yaws: np.ndarray) 
     size = np.abs(alpha)
     same_radio = (radio[:, None, :] == radio[None, :, :]).all(axis=2)
     no_worse = (size[None, :, :] <= size[:, None, :] + 1e-12).all(axis=2)  # [o, o'] o' <= o
-    strictly = (size[None, :, :] < size[:, None, :] - 1e-12).any(axis=2)
+    # a 3-D reduction: an array (not the scalar a 1-D one would give)
+    strictly = cast("np.ndarray", (size[None, :, :] < size[:, None, :] - 1e-12).any(axis=2))
     better = same_radio & no_worse
     count = len(yaws)
     dominated = np.zeros(count, dtype=bool)

@@ -35,8 +35,10 @@ def build_chains(instance: Instance, gs_yaw: float, plans: dict[str, ChainPlan])
     placed = np.vstack([np.zeros(2), instance.app_positions])
     for app in instance.applications:
         plan = plans[app.id]
-        points = chain_points(np.zeros(2), app.position, plan.hops, delta, plan.side)
-        moved = []
+        points: np.ndarray | list[np.ndarray] = chain_points(
+            np.zeros(2), app.position, plan.hops, delta, plan.side
+        )
+        moved: list[np.ndarray] = []
         for point in points:
             point = make_room(point, placed, instance.flight.safety_distance)
             placed = np.vstack([placed, point])
@@ -86,7 +88,7 @@ def _failing_apps(instance: Instance, configuration: Configuration, report) -> s
 
 def _crowded_apps(instance: Instance, configuration: Configuration) -> set[str]:
     """Applications whose chain has a relay too close to a relay of an earlier chain."""
-    owner = {}
+    owner: dict[str, str] = {}
     for session in instance.sessions:
         for node in configuration.path(session.id):
             owner.setdefault(node, session.app)

@@ -214,8 +214,9 @@ class Contractor:
         if not len(points):
             return None
         w = self.working
-        apps = [w.position[w.app_of[s]] for s in w.sessions_through(i) | w.sessions_through(j)]
-        apps = np.array(apps)
+        apps = np.array(
+            [w.position[w.app_of[s]] for s in w.sessions_through(i) | w.sessions_through(j)]
+        )
         score = ((points[:, None, :] - apps[None, :, :]) ** 2).sum(axis=(1, 2))
         return points[np.argsort(score, kind="stable")], region
 

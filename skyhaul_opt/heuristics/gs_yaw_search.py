@@ -68,10 +68,10 @@ class PartitionBounds:
         self.target = target
         offsets = layout.offsets_array
         total = np.zeros(len(yaws))
-        cache: dict[tuple[int, tuple[int, ...]], float] = {}
+        cache: dict[tuple[int, tuple[np.intp, ...]], float] = {}  # keys: radio, member indices
         for m, offset in enumerate(offsets):
             members = [tuple(np.flatnonzero(row == m)) for row in self.radio]
-            runs: dict[tuple[int, ...], list[float]] = {}
+            runs: dict[tuple[np.intp, ...], list[float]] = {}
             for yaw, key in zip(yaws, members, strict=True):
                 runs.setdefault(key, []).append(float(yaw))
             for key, seen in runs.items():

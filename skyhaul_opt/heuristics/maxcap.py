@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -165,6 +166,7 @@ def solve_maxcap(
     if found is None:
         raise NoSolutionError(message)
     configuration, statistics = found
+    assert below is not None  # found is None when below is
     statistics.update(target_met=False, reached_target=below[0])
     raise TargetNotMetError(message, SolverOutput(configuration, parameters, statistics))
 
@@ -193,7 +195,7 @@ def _maxcap_at(
             best = (realized[0], yaw)
     if best is None:
         return None
-    statistics = {"gs_yaw_deg": math.degrees(best[1]), "gs_yaw_searched": True}
+    statistics: dict[str, Any] = {"gs_yaw_deg": math.degrees(best[1]), "gs_yaw_searched": True}
     if clock.stopped:
         statistics["stopped"] = STOPPED
     return best[0], statistics

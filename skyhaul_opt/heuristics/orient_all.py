@@ -11,6 +11,7 @@ the rounds are a local search, and the verifier judges the result.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -38,7 +39,7 @@ def link_loads(instance: Instance, routes) -> dict[frozenset[str], float]:
 def orient_configuration(
     instance: Instance,
     relays: list[tuple[str, float, float]] | list[NodePose],
-    routes: dict[str, tuple[PathShare, ...]],
+    routes: Mapping[str, tuple[PathShare, ...]],
     rounds: int = ROUNDS,
 ) -> Configuration:
     """A configuration with Solve_Orient yaws for given relay positions and routes.

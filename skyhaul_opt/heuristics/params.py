@@ -8,6 +8,7 @@ method, and the command line generates the method's flags from it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from skyhaul_opt import limits
 from skyhaul_opt.params import Params, parameter
@@ -16,7 +17,7 @@ MAX_RELAYS = 10_000
 MAX_SECONDS = 7 * 24 * 3600.0  # a week
 
 
-def budget() -> object:
+def budget() -> Any:
     """The ``budget`` field: maximize ``lambda`` with at most this many relays."""
     return parameter(
         None,
@@ -28,7 +29,7 @@ def budget() -> object:
     )
 
 
-def yaw_step_deg() -> object:
+def yaw_step_deg() -> Any:
     """The ``yaw_step_deg`` field: the uniform part of the GS yaw search."""
     return parameter(
         1.0,
@@ -41,7 +42,7 @@ def yaw_step_deg() -> object:
     )
 
 
-def time_limit(default: float | None, what: str) -> object:
+def time_limit(default: float | None, what: str) -> Any:
     """The ``time_limit`` field of a method that searches."""
     return parameter(
         default,

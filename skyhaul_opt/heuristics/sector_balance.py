@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
@@ -91,7 +92,8 @@ def _near_boundary(bearing: np.ndarray, yaw: float, offsets: np.ndarray) -> np.n
     """Whether a first hop starts within the sector margin of a sector boundary."""
     boundaries = sector_boundaries(offsets)
     gaps = np.abs(wrap_angle(bearing[..., None] - yaw - boundaries))
-    return (gaps < 2 * SECTOR_MARGIN_RAD).any(axis=-1)
+    # the bearings passed are 2-D: the reduction is an array, not a scalar
+    return cast("np.ndarray", (gaps < 2 * SECTOR_MARGIN_RAD).any(axis=-1))
 
 
 def _overload(totals: np.ndarray) -> float:

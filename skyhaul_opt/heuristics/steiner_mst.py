@@ -82,6 +82,7 @@ def hub_point(
         gaps = np.hypot(*(placed - hub).T)
         if not len(gaps) or gaps.min() >= HUB_CLEAR * safety:
             return hub
+    assert first is not None  # turns starts with 0.0
     return first
 
 

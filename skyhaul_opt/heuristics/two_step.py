@@ -206,5 +206,6 @@ def solve_two_step(
     if found is None:
         raise NoSolutionError(message)
     configuration, statistics = found
+    assert below is not None  # found is None when below is
     statistics.update(target_met=False, reached_target=below[0])
     raise TargetNotMetError(message, SolverOutput(configuration, parameters, statistics))

@@ -83,12 +83,14 @@ class Working:
         """Neighbours of a node and the load on the link to each."""
         if self._adjacency is None:
             self._index()
+        assert self._adjacency is not None  # _index sets it
         return dict(self._adjacency.get(node, {}))
 
     def sessions_through(self, node: str) -> frozenset[str]:
         """Sessions whose path visits a node."""
         if self._through is None:
             self._index()
+        assert self._through is not None  # _index sets it
         return self._through.get(node, frozenset())
 
     def new_relay_id(self) -> str:

@@ -28,6 +28,7 @@ from skyhaul_opt.instance.model import (
     GS_ID,
     AltitudeBand,
     Application,
+    Direction,
     FlightParameters,
     GeodeticOrigin,
     Instance,
@@ -193,7 +194,9 @@ def _application(spec: ApplicationSpec, index: int, source: str) -> Application:
     if math.hypot(x, y) < COINCIDENT_M:
         problem = "position coincides with the ground station at the origin"
         raise InputError(source, f"applications[{index}]", problem)
-    directions = ("upstream", "downstream") if spec.direction == "both" else (spec.direction,)
+    directions: tuple[Direction, ...] = (
+        ("upstream", "downstream") if spec.direction == "both" else (spec.direction,)
+    )
     return Application(spec.id, float(x), float(y), spec.demand_mbps, directions)
 
 

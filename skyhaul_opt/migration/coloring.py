@@ -114,6 +114,7 @@ def colour_conflicts(
         for k in range(bound, colours):
             status, exact = _milp(graph, k, time_limit)
             if status == "optimal":
+                assert exact is not None  # _milp returns a colouring with "optimal"
                 chosen = _normalized(graph, exact)
                 method, optimal = "exact milp", True
                 break

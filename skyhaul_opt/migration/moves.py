@@ -193,6 +193,8 @@ def plan_moves(
         if start_pose is not None:
             vehicle = start_pose.id
         else:  # a launched relay: new-<id>, prefixed again while that names another vehicle
+            # launch slots come only with more new relays than old, hence no return slots
+            assert end_pose is not None
             vehicle = f"new-{end_pose.id}"
             while vehicle in taken:
                 vehicle = f"new-{vehicle}"

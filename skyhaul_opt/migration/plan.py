@@ -142,6 +142,15 @@ def plan_migration(
         distance.
     UnsafePlanError
         When the independent safety checker finds a violation (a bug; nothing is written).
+
+    Examples
+    --------
+    >>> import skyhaul_opt as sk
+    >>> after = sk.read_instance("instances/paper/exp3-after.json")
+    >>> old = sk.solve(sk.read_instance("instances/paper/exp3-before.json")).configuration
+    >>> plan = sk.plan_migration(after, old, sk.solve(after).configuration)
+    >>> plan.safety.safe, len(plan.moves.moves), plan.layers_used
+    (True, 4, [0, 1])
     """
     band, flight = instance.altitude, instance.flight
     if band.layer_spacing < flight.safety_distance - 1e-9:

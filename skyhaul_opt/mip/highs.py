@@ -13,6 +13,7 @@ import time
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import highspy
 import numpy as np
@@ -207,10 +208,11 @@ def solve_matrix_model(
     values = np.array(solver.getSolution().col_value) if has_solution else None
     sign = -1.0 if model.sense == "max" else 1.0
     objective = sign * info.objective_function_value if has_solution else None
-    bound = info.mip_dual_bound
-    bound = sign * bound if np.isfinite(bound) else None
+    dual_bound = info.mip_dual_bound
+    bound = sign * dual_bound if np.isfinite(dual_bound) else None
     gap = float(info.mip_gap) if has_solution and np.isfinite(info.mip_gap) else None
     if has_solution:
+        assert values is not None and objective is not None  # both read when has_solution
         status, objective, gap = _trusted(model, values, status, objective, bound, gap, sign)
     if status == "optimal" and has_solution:
         gap = gap if gap is not None else 0.0
@@ -248,6 +250,7 @@ def _trusted(
         return status, objective, gap
     if bound is not None:
         gap = abs(computed - bound) / max(abs(computed), 1e-10)
-    if status == "optimal" and (bound is None or gap > 1e-6):
+    # with a bound the gap was computed just above
+    if status == "optimal" and (bound is None or cast(float, gap) > 1e-6):
         status = UNPROVEN
     return status, computed, gap

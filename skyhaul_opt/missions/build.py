@@ -34,7 +34,7 @@ from __future__ import annotations
 import datetime as dt
 import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, cast
 
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance.model import Instance
@@ -189,11 +189,13 @@ class _Builder:
 
     def at(self, command, x, y, up, params, note) -> None:
         lat, lon = self.frame.to_geodetic(x, y)
+        # the callers give the four params a mission item has
+        four = cast("tuple[float, float, float, float]", tuple(rounded(p) for p in params))
         self.items.append(
             MissionItem(
                 command=command,
                 frame=FRAME_RELATIVE_ALT,
-                params=tuple(rounded(p) for p in params),
+                params=four,
                 lat=rounded(lat),
                 lon=rounded(lon),
                 alt=rounded(up - self.lift) if command != NAV_LAND else 0.0,
@@ -203,9 +205,9 @@ class _Builder:
         )
 
     def command(self, command, params, note) -> None:
-        self.items.append(
-            MissionItem(command, FRAME_MISSION, tuple(rounded(p) for p in params), note=note)
-        )
+        # the callers give the four params a mission item has
+        four = cast("tuple[float, float, float, float]", tuple(rounded(p) for p in params))
+        self.items.append(MissionItem(command, FRAME_MISSION, four, note=note))
 
     def delay_until(self, barrier: Barrier) -> None:
         utc = barrier.utc

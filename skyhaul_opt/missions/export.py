@@ -14,7 +14,7 @@ import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal
+from typing import Literal, cast
 
 from skyhaul_opt.errors import InputError, SkyhaulError
 from skyhaul_opt.fileio import dumps_json
@@ -140,7 +140,10 @@ def _check_altitudes(mission: VehicleMission, instance: Instance, source: str) -
             f"{mission.vehicle}: climbs to {highest:.0f} m above home, over ArduCopter's default"
             f" FENCE_ALT_MAX of {FENCE_ALT_MAX_DEFAULT_M:g} m: raise it if the fence is enabled"
         )
-    farthest = max(math.dist(mission.home_local, item.local[:2]) for item in flying)
+    farthest = max(
+        math.dist(mission.home_local, cast("tuple[float, float, float]", item.local)[:2])
+        for item in flying  # items with a local position only
+    )
     if farthest > FENCE_RADIUS_DEFAULT_M:
         warnings.append(
             f"{mission.vehicle}: flies {farthest:.0f} m from home, beyond ArduCopter's default"
@@ -165,6 +168,19 @@ def export_missions(
         the band, a plan that does not match the instance.
     UnsafeExportError
         The missions, flown as written, fail the independent safety check or miss a barrier.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import skyhaul_opt as sk
+    >>> after = sk.read_instance("instances/paper/exp3-after.json")
+    >>> plan = sk.plan_migration(after, None, sk.solve(after).configuration)  # a launch
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     sk.write_plan(plan, f"{folder}/plan.json")
+    ...     plan_file = sk.read_plan(f"{folder}/plan.json")
+    >>> export = sk.export_missions(after, plan_file, "plan", sk.MissionOptions(firmware="px4"))
+    >>> sorted(export.files), export.manifest["firmware"]
+    (['APP1.plan', 'APP2.plan', 'GS.plan', 'new-R1.plan'], 'px4')
     """
     options = options or MissionOptions()
     options.check()
@@ -306,7 +322,22 @@ def check_export_folder(directory: str | os.PathLike[str]) -> Path:
 
 
 def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path]:
-    """Write every mission file, then the manifest, each atomically; return the paths."""
+    """Write every mission file, then the manifest, each atomically; return the paths.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> import skyhaul_opt as sk
+    >>> after = sk.read_instance("instances/paper/exp3-after.json")
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     sk.write_plan(sk.plan_migration(after, None, sk.solve(after).configuration),
+    ...                   f"{folder}/plan.json")
+    ...     export = sk.export_missions(after, sk.read_plan(f"{folder}/plan.json"), "wpl")
+    ...     written = sk.write_export(export, f"{folder}/out")
+    ...     names = [p.name for p in written]
+    >>> names[-1], len(names)
+    ('missions.json', 5)
+    """
     out = check_export_folder(directory)
     try:
         out.mkdir(parents=True, exist_ok=True)

@@ -8,6 +8,7 @@ tests can convert the written latitude and longitude back and compare.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import SupportsFloat
 
 from pymavlink.dialects.v20 import common as mavlink
 
@@ -72,7 +73,7 @@ class MissionItem:
         return self.command in POSITIONAL
 
 
-def rounded(value: float) -> float:
+def rounded(value: SupportsFloat) -> float:
     """A value as written to a file (``DECIMALS`` decimals), so that files and items agree."""
     out = round(float(value), DECIMALS)
     return 0.0 if out == 0 else out

@@ -15,6 +15,7 @@ import json
 import math
 import re
 from dataclasses import dataclass
+from typing import cast
 
 from pymavlink.dialects.v20 import common as mavlink
 
@@ -136,7 +137,7 @@ def parse_wpl(text: str, source: str, firmware: int = ARDUPILOT) -> list[ParsedI
             current=ints[1],
             frame=ints[2],
             command=ints[3],
-            params=tuple(floats[:4]),
+            params=cast("tuple[float, float, float, float]", tuple(floats[:4])),  # 7 floats
             x=floats[4],
             y=floats[5],
             z=floats[6],
@@ -230,7 +231,7 @@ def parse_plan(text: str, source: str) -> tuple[list[ParsedItem], list[float], d
             current=0,
             frame=raw["frame"],
             command=raw["command"],
-            params=tuple(values[:4]),
+            params=cast("tuple[float, float, float, float]", tuple(values[:4])),  # 7 values
             x=values[4],
             y=values[5],
             z=values[6],

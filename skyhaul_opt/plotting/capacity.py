@@ -2,16 +2,20 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-from matplotlib.axes import Axes
 
 from skyhaul_opt.capacity.measurements import Measurements
 from skyhaul_opt.capacity.profile import RadioProfile
 
+if TYPE_CHECKING:
+    from mpl_toolkits.mplot3d import Axes3D
+
 
 def plot_capacity_surface(
-    profile: RadioProfile, data: Measurements | None = None, ax: Axes | None = None
-) -> Axes:
+    profile: RadioProfile, data: Measurements | None = None, ax: Axes3D | None = None
+) -> Axes3D:
     """Capacity over distance and off-boresight angle (other end aligned), with samples.
 
     Parameters

@@ -23,7 +23,8 @@ _MARKERS = {
     "relay": {"marker": "^", "color": "tab:blue", "label": "relay UAV"},
     "app": {"marker": "o", "color": "tab:red", "label": "application UAV"},
 }
-_SESSION_COLOURS = mpl.colormaps["tab10"].colors
+_SESSION_COLOURS: tuple[tuple[float, float, float], ...]  # tab10's RGB triples
+_SESSION_COLOURS = mpl.colormaps["tab10"].colors  # type: ignore[attr-defined]  # a ListedColormap
 
 
 def _nice_length(extent: float) -> float:
@@ -90,6 +91,15 @@ def plot_network(
     -------
     matplotlib.axes.Axes
         The axes drawn on.
+
+    Examples
+    --------
+    >>> import skyhaul_opt as sk
+    >>> inst = sk.read_instance("instances/paper/exp1-far.json")
+    >>> res = sk.solve(inst, "two-step")
+    >>> ax = sk.plot_network(inst, res.configuration, res.report)
+    >>> ax.get_aspect(), len(ax.get_title()) >= 0
+    (1.0, True)
     """
     if ax is None:
         import matplotlib.pyplot as plt

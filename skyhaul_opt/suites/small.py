@@ -21,7 +21,7 @@ another instance's filter draws more.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -68,7 +68,7 @@ def known_feasible(document: dict[str, Any], max_relays: int = MAX_RELAYS) -> bo
         result = solve(instance, "maxcap", 1.0)
     except SkyhaulError:  # refused (a work limit)
         return False
-    return result.feasible and result.relays <= max_relays
+    return result.feasible and cast(int, result.relays) <= max_relays  # feasible: a report
 
 
 def small_document(seed: int, apps: int, radios: int, draw: int) -> dict[str, Any]:

@@ -27,7 +27,7 @@ from __future__ import annotations
 import contextlib
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 from skyhaul_opt.configuration.model import Configuration
 from skyhaul_opt.errors import InputError, NoSolutionError, SkyhaulError, TargetNotMetError
@@ -99,8 +99,12 @@ class _Runs:
     def target(self, level: float) -> tuple[Configuration, float] | None:
         if level not in self.at:
             result = solve(self.instance, self.method, level, **self.options)
-            # below the target there is nothing at this level
-            self.at[level] = (result.configuration, result.lam) if result.feasible else None
+            # below the target there is nothing at this level (a feasible result has both)
+            self.at[level] = (
+                cast("tuple[Configuration, float]", (result.configuration, result.lam))
+                if result.feasible
+                else None
+            )
         return self.at[level]
 
     def within(self, budget: int) -> tuple[float, tuple[Configuration, float]] | None:
@@ -117,6 +121,7 @@ class _Runs:
         result = solve(self.instance, self.method, None, **{**self.options, "budget": budget})
         if not result.feasible:
             return None
+        assert result.configuration is not None and result.lam is not None  # feasible
         return result.configuration, result.lam, result.statistics.record.get("status") == "optimal"
 
 
@@ -161,12 +166,13 @@ def pareto_curve(
     top_relays, top = _top(instance, method, options)
     found: list[tuple[Configuration, float, str, bool] | None] = []
     for budget in range(top_relays):
-        candidates = []
+        candidates: list[tuple[Configuration, float, str, bool]] = []
         if budget == 0:
             # MinDrone is exact without relays (only the GS yaw is free); the MILP may prove it
             with contextlib.suppress(SkyhaulError):
                 drone = solve(instance, "min-drone", 0.0)
                 if drone.feasible:
+                    assert drone.configuration is not None and drone.lam is not None
                     candidates.append((drone.configuration, drone.lam, "min-drone", False))
         if method == "milp":
             own = runs.budget(budget)

@@ -64,6 +64,14 @@ def verify(
     ------
     ValueError
         When ``target`` is outside ``[0, 1]``.
+
+    Examples
+    --------
+    >>> import skyhaul_opt as sk
+    >>> inst = sk.read_instance("instances/paper/exp1-near.json")
+    >>> report = sk.verify(inst, sk.solve(inst, "min-drone").configuration, target=0.75)
+    >>> report.feasible, report.relay_count, round(report.lam, 4)
+    (True, 0, 0.8982)
     """
     if not 0.0 <= target <= 1.0:
         raise ValueError(f"target must lie in [0, 1], got {target}")

@@ -7,6 +7,7 @@ import math
 import re
 import shutil
 import subprocess
+import time
 from pathlib import Path
 
 import pytest
@@ -25,11 +26,13 @@ ROOT = Path(tasks.__file__).resolve().parents[2]
 
 def test_a_successful_run_records_the_verifiers_figures(paper_instances):
     """run_method: status ok, the configuration, its relays, lambda and satisfaction."""
+    begin = time.perf_counter()
     run = run_method(paper_instances["exp1-near"], "min-drone")
+    wall = time.perf_counter() - begin
     assert run.status == "ok" and run.configuration is not None
     assert run.relays == run.configuration.relay_count == 0
     assert run.lam == pytest.approx(0.8982, abs=1e-4)
-    assert 0 < run.satisfaction <= 1 and run.seconds >= 0
+    assert 0 < run.satisfaction <= 1 and run.seconds <= wall
     assert isinstance(run.statistics, dict)
 
 

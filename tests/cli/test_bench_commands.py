@@ -14,6 +14,7 @@ import io
 import json
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -22,8 +23,6 @@ import pytest
 from skyhaul_opt.suites import write_suite
 from skyhaul_opt.suites.paradise import make_zones, paradise_document
 from skyhaul_opt.suites.small import small_document
-
-from .test_commands import SKYHAUL, skyhaul
 
 SIM_INSTANCES = 12
 MIN_RELAY_METHODS = ("two-step", "air-part", "maxcap", "lns")
@@ -83,7 +82,7 @@ def sim_suite(tmp_path_factory, zones) -> Path:
 
 
 @pytest.fixture(scope="module")
-def uninterrupted(sim_suite, tmp_path_factory) -> Path:
+def uninterrupted(skyhaul, sim_suite, tmp_path_factory) -> Path:
     """The results folder of an uninterrupted `skyhaul bench sim` run of the suite."""
     out = tmp_path_factory.mktemp("A")
     result = skyhaul("bench", "sim", sim_suite, "--out", out, "--jobs", "1", "--no-progress")
@@ -103,14 +102,18 @@ def test_an_uninterrupted_sim_run_writes_csv_report_and_plot(uninterrupted, sim_
     assert (uninterrupted / "sim.png").read_bytes()[:4] == b"\x89PNG"
 
 
-def test_killing_bench_mid_run_and_resuming_gives_the_same_csv(sim_suite, uninterrupted, tmp_path):
+def test_killing_bench_mid_run_and_resuming_gives_the_same_csv(
+    skyhaul, sim_suite, uninterrupted, tmp_path
+):
     """SIGKILL after the first instance is recorded, rerun: sim.csv equals the uninterrupted."""
     out = tmp_path / "B"
     results = out / "sim.csv"
     command = ["bench", "sim", sim_suite, "--out", out, "--jobs", "1", "--no-progress"]
     with open(tmp_path / "stderr.txt", "w") as errors:
         process = subprocess.Popen(
-            [str(SKYHAUL), *map(str, command)], stdout=subprocess.DEVNULL, stderr=errors
+            [sys.executable, "-m", "skyhaul_opt", *map(str, command)],
+            stdout=subprocess.DEVNULL,
+            stderr=errors,
         )
         deadline = time.monotonic() + 120  # a guard against a hang, not a timed assertion
         try:
@@ -159,7 +162,7 @@ def test_a_resume_drops_a_torn_line_and_a_short_task(sim_suite, uninterrupted, t
     assert (out / "sim.csv").read_bytes() == (uninterrupted / "sim.csv").read_bytes()
 
 
-def test_gap_end_to_end_on_two_one_application_instances(tmp_path):
+def test_gap_end_to_end_on_two_one_application_instances(skyhaul, tmp_path):
     """gap: exit 0, 7 rows per instance, the MILP proves optimality on both, bounds hold."""
     suite = tmp_path / "suite"
     write_suite("tiny-gap", [small_document(1, 1, 2, 0), small_document(1, 1, 3, 0)], suite, 1)
@@ -205,7 +208,7 @@ def test_a_suite_name_is_looked_up_under_instances_and_results_go_to_benchmarks(
     assert (results / "sim_report.md").is_file()
 
 
-def test_bench_argument_errors_are_one_line_with_exit_2(tmp_path, sim_suite):
+def test_bench_argument_errors_are_one_line_with_exit_2(skyhaul, tmp_path, sim_suite):
     """The executable: a missing suite folder and --jobs 0 are one-line exit-2 errors."""
     assert_one_line_error(
         skyhaul("bench", "sim", "/nonexistent", "--out", tmp_path / "o"), "no suite folder"
@@ -263,28 +266,28 @@ def test_a_bad_instance_file_stops_the_run_with_one_line_and_keeps_the_done_task
     assert complete_tasks(out / "sim.csv") == ["paradise-z01-t01-a05.json"]
 
 
-def test_a_bad_instance_file_with_two_jobs_is_also_one_line(corrupt_suite, tmp_path):
+def test_a_bad_instance_file_with_two_jobs_is_also_one_line(skyhaul, corrupt_suite, tmp_path):
     """--jobs 2: the same one-line exit-2 error as with one job."""
     out = tmp_path / "out"
     result = skyhaul("bench", "sim", corrupt_suite, "--out", out, "--jobs", "2", "--quiet")
     assert_one_line_error(result, "paradise-z02-t01-a05.json", "demand_mbps")
 
 
-def test_bench_out_naming_an_existing_file_is_one_line(tmp_path, sim_suite):
+def test_bench_out_naming_an_existing_file_is_one_line(skyhaul, tmp_path, sim_suite):
     """--out FILE is a one-line exit-2 error naming the file."""
     target = tmp_path / "taken"
     target.write_text("")
     assert_one_line_error(skyhaul("bench", "sim", sim_suite, "--out", target), "taken")
 
 
-def test_generate_an_unknown_suite_is_an_argparse_error(tmp_path):
+def test_generate_an_unknown_suite_is_an_argparse_error(skyhaul, tmp_path):
     """`skyhaul generate nope` exits 2 with one line and writes nothing."""
     result = skyhaul("generate", "nope", "--out", "x", cwd=tmp_path)
     assert_one_line_error(result, "invalid choice", "nope")
     assert list(tmp_path.iterdir()) == []
 
 
-def test_generate_paradise_writes_420_instances_and_a_manifest(tmp_path, zones):
+def test_generate_paradise_writes_420_instances_and_a_manifest(skyhaul, tmp_path, zones):
     """421 files: 420 instances, in manifest order, equal to the generator's, and suite.json."""
     out = tmp_path / "paradise"
     result = skyhaul("generate", "paradise", "--out", out)

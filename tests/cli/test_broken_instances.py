@@ -1,4 +1,4 @@
-"""Broken instance files through the installed ``skyhaul`` executable.
+"""Broken instance files through the ``skyhaul`` command line, in a process of its own.
 
 Every file in ``tests/data/broken/`` is ``instances/paper/exp1-near.json`` with exactly one
 defect, named after it. ``skyhaul solve`` must reject each with exit code 2, nothing on
@@ -8,14 +8,11 @@ for whole-file problems), never a traceback.
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 BROKEN = Path(__file__).resolve().parents[1] / "data" / "broken"
-SKYHAUL = Path(sys.executable).parent / "skyhaul"
 TIMEOUT_S = 60
 
 # file name -> (field path, "" for whole-file problems; fragment of the problem text)
@@ -113,16 +110,6 @@ EXPECTED: dict[str, tuple[str, str]] = {
 }
 
 
-@pytest.fixture(scope="module")
-def skyhaul() -> Path:
-    """The ``skyhaul`` console script of the running interpreter's environment."""
-    if not SKYHAUL.is_file():
-        pytest.skip(
-            f"no skyhaul console script at {SKYHAUL}; install the package (pip install -e .)"
-        )
-    return SKYHAUL
-
-
 def test_every_broken_file_is_in_the_table():
     """Each file in tests/data/broken/ has an expected error, and each table entry a file."""
     on_disk = {p.name for p in BROKEN.iterdir() if p.is_file()}
@@ -131,18 +118,10 @@ def test_every_broken_file_is_in_the_table():
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
-def test_broken_file_is_rejected_with_one_line(skyhaul: Path, name: str):
+def test_broken_file_is_rejected_with_one_line(skyhaul, name: str):
     """``skyhaul solve`` rejects the file: exit 2, one line naming file, field and problem."""
     path, fragment = EXPECTED[name]
-    result = subprocess.run(
-        [str(skyhaul), "solve", str(BROKEN / name)],
-        capture_output=True,
-        text=True,
-        errors="replace",
-        timeout=TIMEOUT_S,
-        check=False,
-        stdin=subprocess.DEVNULL,
-    )
+    result = skyhaul("solve", BROKEN / name, timeout=TIMEOUT_S)
     stderr = result.stderr
     assert "Traceback" not in stderr, stderr
     assert result.returncode == 2, stderr

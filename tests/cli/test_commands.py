@@ -7,23 +7,13 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
+from skyhaul_opt import __version__
 
 ROOT = Path(__file__).resolve().parents[2]
 EXP1 = ROOT / "instances" / "paper" / "exp1-near.json"
-SKYHAUL = Path(sys.executable).parent / "skyhaul"
 
 
-def skyhaul(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-    """Run the installed ``skyhaul`` console script."""
-    if not SKYHAUL.exists():
-        pytest.skip(f"the skyhaul console script is not installed beside {sys.executable}")
-    return subprocess.run(
-        [str(SKYHAUL), *map(str, args)], capture_output=True, text=True, timeout=120, cwd=cwd
-    )
-
-
-def test_solve_prints_a_summary_and_writes_a_verified_solution(tmp_path):
+def test_solve_prints_a_summary_and_writes_a_verified_solution(skyhaul, tmp_path):
     """solve -> exit 0, summary with relays/lambda/sessions; the file verifies with exit 0."""
     out = tmp_path / "solution.json"
     result = skyhaul("solve", EXP1, "--method", "min-drone", "-o", out)
@@ -32,12 +22,12 @@ def test_solve_prints_a_summary_and_writes_a_verified_solution(tmp_path):
         assert fragment in result.stdout
     document = json.loads(out.read_text())
     assert document["method"] == "min-drone" and document["metrics"]["feasible"] is True
-    assert document["statistics"]["solve_seconds"] >= 0
+    assert isinstance(document["statistics"]["solve_seconds"], float)
     verified = skyhaul("verify", EXP1, out)
     assert verified.returncode == 0 and "FEASIBLE" in verified.stdout
 
 
-def test_verify_exits_1_with_reasons_when_infeasible(tmp_path):
+def test_verify_exits_1_with_reasons_when_infeasible(skyhaul, tmp_path):
     """At target 1 the MinDrone configuration of exp1-near is infeasible: exit 1, reasons."""
     out = tmp_path / "s.json"
     assert skyhaul("solve", EXP1, "--method", "min-drone", "-o", out, "--quiet").returncode == 0
@@ -47,7 +37,7 @@ def test_verify_exits_1_with_reasons_when_infeasible(tmp_path):
     assert "below the target 1" in result.stdout
 
 
-def test_verify_prints_link_radio_and_session_tables(tmp_path):
+def test_verify_prints_link_radio_and_session_tables(skyhaul, tmp_path):
     """The report has per-link, per-radio and per-session tables."""
     out = tmp_path / "s.json"
     skyhaul("solve", EXP1, "-o", out, "--quiet")
@@ -56,7 +46,7 @@ def test_verify_prints_link_radio_and_session_tables(tmp_path):
         assert header in text
 
 
-def test_an_infeasible_instance_exits_3_names_the_session_and_writes_nothing(tmp_path):
+def test_an_infeasible_instance_exits_3_names_the_session_and_writes_nothing(skyhaul, tmp_path):
     """A 1200 Mbps demand is refused before solving; an existing output stays untouched."""
     document = json.loads(EXP1.read_text())
     document["applications"][1]["demand_mbps"] = 1200
@@ -72,7 +62,7 @@ def test_an_infeasible_instance_exits_3_names_the_session_and_writes_nothing(tmp
     assert not list(tmp_path.glob(".s.json*"))
 
 
-def test_plot_writes_a_png(tmp_path):
+def test_plot_writes_a_png(skyhaul, tmp_path):
     """plot -> a PNG file (checked by its signature)."""
     out = tmp_path / "s.json"
     skyhaul("solve", EXP1, "-o", out, "--quiet")
@@ -82,7 +72,7 @@ def test_plot_writes_a_png(tmp_path):
     assert image.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_schema_prints_the_instance_schema():
+def test_schema_prints_the_instance_schema(skyhaul):
     """schema prints a JSON Schema whose properties are the instance fields."""
     result = skyhaul("schema")
     schema = json.loads(result.stdout)
@@ -90,7 +80,7 @@ def test_schema_prints_the_instance_schema():
     assert json.loads(skyhaul("schema", "solution").stdout)["title"] == "skyhaul_opt solution"
 
 
-def test_capacity_sample_then_fit_with_a_plot(tmp_path):
+def test_capacity_sample_then_fit_with_a_plot(skyhaul, tmp_path):
     """sample writes a CSV; fit reports coefficients and R^2, writes a profile and a plot."""
     csv = tmp_path / "m.csv"
     assert skyhaul("capacity", "sample", "-o", csv, "--seed", "3").returncode == 0
@@ -104,7 +94,7 @@ def test_capacity_sample_then_fit_with_a_plot(tmp_path):
     assert image.read_bytes()[:4] == b"\x89PNG"
 
 
-def test_a_fitted_profile_can_be_used_by_an_instance(tmp_path):
+def test_a_fitted_profile_can_be_used_by_an_instance(skyhaul, tmp_path):
     """An instance can point at the fitted profile file; solve runs with it."""
     csv = tmp_path / "m.csv"
     skyhaul("capacity", "sample", "-o", csv)
@@ -115,7 +105,7 @@ def test_a_fitted_profile_can_be_used_by_an_instance(tmp_path):
     assert skyhaul("solve", tmp_path / "inst.json").returncode == 0
 
 
-def test_bad_arguments_give_one_line_and_exit_2(tmp_path):
+def test_bad_arguments_give_one_line_and_exit_2(skyhaul, tmp_path):
     """Unknown methods, bad targets and missing files are one-line errors with exit 2."""
     for args in (
         ("solve", EXP1, "--method", "simplex"),
@@ -130,12 +120,28 @@ def test_bad_arguments_give_one_line_and_exit_2(tmp_path):
         assert "Traceback" not in result.stderr
 
 
-def test_python_dash_m_runs_the_same_cli():
-    """python -m skyhaul_opt is the skyhaul command."""
+def test_python_dash_m_solves_quietly(skyhaul):
+    """python -m skyhaul_opt (what the ``skyhaul`` fixture runs) with --quiet prints nothing."""
+    result = skyhaul("solve", EXP1, "--quiet")
+    assert result.returncode == 0 and result.stdout == ""
+
+
+def test_the_installed_console_script_runs_the_same_cli(skyhaul):
+    """``pip install .`` installs ``skyhaul`` beside the interpreter; it is python -m skyhaul_opt.
+
+    The only test of the script itself: every other test runs ``python -m skyhaul_opt``. A
+    missing script is a failure, not a skip.
+    """
+    script = Path(sys.executable).parent / "skyhaul"
+    assert script.is_file(), f"no skyhaul console script beside {sys.executable}: pip install ."
     result = subprocess.run(
-        [sys.executable, "-m", "skyhaul_opt", "solve", str(EXP1), "--quiet"],
+        [str(script), "--version"],
         capture_output=True,
         text=True,
         timeout=120,
+        stdin=subprocess.DEVNULL,
+        check=False,
     )
-    assert result.returncode == 0 and result.stdout == ""
+    assert result.returncode == 0, result.stderr
+    assert result.stdout == f"skyhaul_opt {__version__}\n"
+    assert result.stdout == skyhaul("--version").stdout

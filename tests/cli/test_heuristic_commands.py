@@ -3,27 +3,15 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "instances" / "paper"
-SKYHAUL = Path(sys.executable).parent / "skyhaul"
 
 
-def skyhaul(*args) -> subprocess.CompletedProcess[str]:
-    """Run the installed console script."""
-    if not SKYHAUL.exists():
-        pytest.skip("skyhaul console script not installed")
-    return subprocess.run(
-        [str(SKYHAUL), *map(str, args)], capture_output=True, text=True, timeout=300
-    )
-
-
-def test_two_step_is_the_default_method(tmp_path):
+def test_two_step_is_the_default_method(skyhaul, tmp_path):
     """Without --method, solve runs two-step; the file records it and the radial count."""
     out = tmp_path / "s.json"
     result = skyhaul("solve", PAPER / "exp1-near.json", "-o", out)
@@ -35,7 +23,7 @@ def test_two_step_is_the_default_method(tmp_path):
 
 
 @pytest.mark.parametrize("method", ["air-part", "maxcap", "steiner-mst", "min-drone"])
-def test_every_baseline_runs_and_verifies(method, tmp_path):
+def test_every_baseline_runs_and_verifies(skyhaul, method, tmp_path):
     """Each baseline writes a solution that skyhaul verify accepts."""
     out = tmp_path / "s.json"
     result = skyhaul("solve", PAPER / "exp2.json", "--method", method, "-o", out, "--quiet")
@@ -43,7 +31,7 @@ def test_every_baseline_runs_and_verifies(method, tmp_path):
     assert skyhaul("verify", PAPER / "exp2.json", out).returncode == 0
 
 
-def test_the_papers_threshold_and_a_budget(tmp_path):
+def test_the_papers_threshold_and_a_budget(skyhaul, tmp_path):
     """exp1-far at lambda 0.75 needs one relay; --budget 1 maximizes lambda (about 0.79)."""
     result = skyhaul("solve", PAPER / "exp1-far.json", "--target-lambda", "0.75")
     assert "relays    1" in result.stdout
@@ -56,7 +44,7 @@ def test_the_papers_threshold_and_a_budget(tmp_path):
     assert metrics["relays"] <= 1 and 0.77 <= metrics["lambda"] <= 0.81
 
 
-def test_options_a_method_does_not_take_are_refused():
+def test_options_a_method_does_not_take_are_refused(skyhaul):
     """--max-hop is for steiner-mst, --no-refine for two-step, --budget not for maxcap."""
     for args in (
         ("--method", "two-step", "--max-hop", "200"),

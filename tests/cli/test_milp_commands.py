@@ -3,15 +3,10 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
-
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "instances" / "paper"
-SKYHAUL = Path(sys.executable).parent / "skyhaul"
 COARSE = [
     "--ring-step",
     "100",
@@ -28,16 +23,7 @@ COARSE = [
 ]
 
 
-def skyhaul(*args) -> subprocess.CompletedProcess[str]:
-    """Run the installed console script."""
-    if not SKYHAUL.exists():
-        pytest.skip("skyhaul console script not installed")
-    return subprocess.run(
-        [str(SKYHAUL), *map(str, args)], capture_output=True, text=True, timeout=300
-    )
-
-
-def test_milp_prints_model_size_solver_progress_status_and_time_split(tmp_path):
+def test_milp_prints_model_size_solver_progress_status_and_time_split(skyhaul, tmp_path):
     """The summary names the model size, the status, the bound and the time split."""
     out = tmp_path / "s.json"
     result = skyhaul("solve", PAPER / "exp1-near.json", "--method", "milp", *COARSE, "-o", out)
@@ -55,7 +41,7 @@ def test_milp_prints_model_size_solver_progress_status_and_time_split(tmp_path):
     assert skyhaul("verify", PAPER / "exp1-near.json", out).returncode == 0
 
 
-def test_quiet_prints_nothing_and_write_model_writes_mps_and_map(tmp_path):
+def test_quiet_prints_nothing_and_write_model_writes_mps_and_map(skyhaul, tmp_path):
     """--quiet is silent; --write-model writes the MPS and its variable map."""
     model = tmp_path / "m.mps"
     result = skyhaul(
@@ -72,7 +58,7 @@ def test_quiet_prints_nothing_and_write_model_writes_mps_and_map(tmp_path):
     assert model.exists() and (tmp_path / "m.mps.map.json").exists()
 
 
-def test_milp_on_an_infeasible_instance_names_the_session_and_writes_nothing(tmp_path):
+def test_milp_on_an_infeasible_instance_names_the_session_and_writes_nothing(skyhaul, tmp_path):
     """A demand above every link's capacity: exit 3 before solving, no output file."""
     document = json.loads((PAPER / "exp1-near.json").read_text())
     document["applications"][0]["demand_mbps"] = 1500
@@ -85,7 +71,7 @@ def test_milp_on_an_infeasible_instance_names_the_session_and_writes_nothing(tmp
     assert not out.exists()
 
 
-def test_budget_with_milp_and_bad_option_combinations(tmp_path):
+def test_budget_with_milp_and_bad_option_combinations(skyhaul, tmp_path):
     """--budget maximizes lambda; options that do not apply are refused with exit 2."""
     result = skyhaul(
         "solve",

@@ -1,4 +1,4 @@
-"""solve -> migrate -> export-mission end to end, through the real ``skyhaul`` executable."""
+"""solve -> migrate -> export-mission end to end, through the command line in its own process."""
 
 from __future__ import annotations
 
@@ -9,14 +9,14 @@ import pytest
 
 from skyhaul_opt.missions.strict import parse_plan, parse_wpl
 
-from .test_commands import ROOT, skyhaul
+from .test_commands import ROOT
 
 BEFORE = ROOT / "instances" / "paper" / "exp3-before.json"
 AFTER = ROOT / "instances" / "paper" / "exp3-after.json"
 
 
 @pytest.fixture(scope="module")
-def exp3_files(tmp_path_factory) -> dict:
+def exp3_files(skyhaul, tmp_path_factory) -> dict:
     """Solutions of exp3 before and after, the migration plan and a from-ground plan.
 
     The two ``migrate`` runs are kept (under ``"runs"``) for the tests that inspect them.
@@ -60,7 +60,7 @@ def test_migrate_from_ground_takes_only_the_new_configuration(exp3_files):
     ],
 )
 def test_export_mission_writes_strictly_valid_files(
-    exp3_files, tmp_path, file_format, firmware, extra, sync
+    skyhaul, exp3_files, tmp_path, file_format, firmware, extra, sync
 ):
     """Every format and firmware: exit 0, one strictly valid file per vehicle, a manifest."""
     out = tmp_path / "missions"
@@ -93,7 +93,7 @@ def test_export_mission_writes_strictly_valid_files(
         assert len(items) > 3, f"{path.name} has mission items"
 
 
-def test_export_of_an_initial_deployment(exp3_files, tmp_path):
+def test_export_of_an_initial_deployment(skyhaul, exp3_files, tmp_path):
     """A from-ground plan exports like a migration: exit 0, a file for every vehicle."""
     out = tmp_path / "ground"
     result = skyhaul("export-mission", AFTER, exp3_files["ground"], "--out", out)
@@ -113,7 +113,7 @@ def test_export_of_an_initial_deployment(exp3_files, tmp_path):
         (["--start-utc", "0001-01-01T00:00:00Z"], "--start-utc"),
     ],
 )
-def test_bad_export_arguments_give_one_line_and_exit_2(exp3_files, tmp_path, extra, field):
+def test_bad_export_arguments_give_one_line_and_exit_2(skyhaul, exp3_files, tmp_path, extra, field):
     """A bad argument -> exit 2, one line naming it, no traceback, nothing written."""
     out = tmp_path / "never"
     result = skyhaul("export-mission", AFTER, exp3_files["plan"], "--out", out, *extra)
@@ -124,7 +124,7 @@ def test_bad_export_arguments_give_one_line_and_exit_2(exp3_files, tmp_path, ext
     assert not out.exists()
 
 
-def test_export_without_an_origin_names_the_field(exp3_files, tmp_path):
+def test_export_without_an_origin_names_the_field(skyhaul, exp3_files, tmp_path):
     """An instance without a geodetic origin -> exit 2 and the message names ``origin``."""
     no_origin = ROOT / "instances" / "paper" / "exp1-near.json"
     result = skyhaul("export-mission", no_origin, exp3_files["plan"], "--out", tmp_path / "x")
@@ -132,7 +132,7 @@ def test_export_without_an_origin_names_the_field(exp3_files, tmp_path):
     assert "origin" in result.stderr and "Traceback" not in result.stderr
 
 
-def test_migrate_with_a_missing_configuration_is_a_one_line_error(exp3_files, tmp_path):
+def test_migrate_with_a_missing_configuration_is_a_one_line_error(skyhaul, exp3_files, tmp_path):
     """migrate with NEW only (no --from-ground) -> exit 2 and a one-line message."""
     result = skyhaul("migrate", AFTER, exp3_files["new"], "-o", tmp_path / "p.json")
     assert result.returncode == 2
@@ -142,7 +142,7 @@ def test_migrate_with_a_missing_configuration_is_a_one_line_error(exp3_files, tm
 
 @pytest.mark.parametrize("blocker", ["fifo", "folder-as-manifest"])
 def test_a_second_export_blocked_by_a_non_regular_target_leaves_the_first_intact(
-    exp3_files, tmp_path, blocker
+    skyhaul, exp3_files, tmp_path, blocker
 ):
     """Every target is checked before anything is written or removed.
 

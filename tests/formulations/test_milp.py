@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import math
 import re
+import time
 
 import highspy
 import numpy as np
@@ -27,13 +28,15 @@ QUIET = SolverSettings(threads=1)
 def test_exp1_near_needs_one_relay_at_full_satisfaction(paper_instances):
     """At lambda = 1 exp1-near needs one relay; the decoded configuration verifies."""
     instance = paper_instances["exp1-near"]
+    begin = time.perf_counter()
     out = solve_milp(instance, 1.0, MilpOptions(grid=COARSE, settings=QUIET))
+    wall = time.perf_counter() - begin
     report = verify(instance, out.configuration, target=1.0)
     assert report.feasible and report.lam >= 1 - 1e-6
     assert out.statistics["status"] == "optimal" and out.statistics["objective"] == 1
     assert out.configuration.relay_count == 1
-    for key in ("tables_seconds", "build_seconds", "handoff_seconds", "milp_seconds"):
-        assert out.statistics[key] >= 0
+    split = ("tables_seconds", "build_seconds", "handoff_seconds", "milp_seconds")
+    assert sum(out.statistics[key] for key in split) <= wall  # the parts, each counted once
     assert out.parameters["grid"]["ring_step_m"] == 100
 
 

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -35,23 +33,10 @@ def test_grid_steiner_is_never_above_the_milp_optimum(
             assert reach[sid] > 0
 
 
-def test_milp_steiner_method_reports_the_bound_even_when_not_realizable():
+def test_milp_steiner_method_reports_the_bound_even_when_not_realizable(skyhaul):
     """On exp1-far the grid Steiner solution cannot be oriented: exit 3, the bound is named."""
-    skyhaul = Path(sys.executable).parent / "skyhaul"
-    if not skyhaul.exists():
-        pytest.skip("skyhaul console script not installed")
-    result = subprocess.run(
-        [
-            str(skyhaul),
-            "solve",
-            str(ROOT / "instances/paper/exp1-far.json"),
-            "--method",
-            "milp-steiner",
-            "--quiet",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
+    result = skyhaul(
+        "solve", ROOT / "instances/paper/exp1-far.json", "--method", "milp-steiner", "--quiet"
     )
     assert result.returncode in (0, 3)
     if result.returncode == 3:

@@ -85,6 +85,7 @@ def test_maxcap_splits_a_shared_gs_radio_in_proportion_to_demand():
 def test_maxcap_uses_at_least_as_many_relays_as_air_part_with_a_shared_gs():
     """Air-Part optimizes the GS split and yaw; MaxCap does not."""
     rng = np.random.default_rng(3)
+    compared = 0
     for _ in range(10):
         apps = [
             (float(r * math.cos(t)), float(r * math.sin(t)), float(d))
@@ -103,6 +104,8 @@ def test_maxcap_uses_at_least_as_many_relays_as_air_part_with_a_shared_gs():
         maxcap = solve_maxcap(instance, yaw_step_deg=5.0)
         assert maxcap.configuration.relay_count >= air.configuration.relay_count
         assert verify(instance, maxcap.configuration, 1.0).feasible
+        compared += 1
+    assert compared >= 8  # 10 of the 10 draws today: the comparison is not vacuous
 
 
 @pytest.mark.parametrize("hop", [150.0, 400.0])

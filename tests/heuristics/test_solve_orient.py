@@ -97,6 +97,7 @@ def test_exact_yaw_is_at_least_as_good_as_a_0_01_degree_grid(profile):
     link within the capacity margin of the threshold.
     """
     rng = np.random.default_rng(11)
+    refined = 0
     for _ in range(60):
         layout, neighbours, far, loads = random_case(rng)
         best = solve_orient((0, 0), layout, neighbours, far, loads, profile)
@@ -112,6 +113,8 @@ def test_exact_yaw_is_at_least_as_good_as_a_0_01_degree_grid(profile):
             fine = _clear_yaws(fine, *case)
             local = orientation_lambda(fine, (0, 0), layout, neighbours, far, loads, profile)
             assert best.lam >= local.max() * (1 - 1e-9)
+            refined += 1
+    assert refined >= 30  # 39 of the 60 draws have a positive lambda on the grid today
 
 
 def test_a_single_neighbour_is_aimed_at_exactly(profile):

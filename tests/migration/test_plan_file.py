@@ -5,8 +5,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +20,6 @@ from skyhaul_opt.migration.safety import check_separation
 ROOT = Path(__file__).resolve().parents[2]
 EXP3_AFTER = ROOT / "instances" / "paper" / "exp3-after.json"
 BROKEN = ROOT / "tests" / "data" / "migration" / "broken"
-SKYHAUL = Path(sys.executable).parent / "skyhaul"
 
 # Every broken file is the exp3 migration plan (vehicles R1, APP1, APP2, GS) with one defect.
 # Its name says the defect; the value is the field path the error must name ("" for syntax).
@@ -230,16 +227,7 @@ def test_export_mission_refuses_a_broken_file_and_writes_nothing(name, field, tm
     assert not out.exists()
 
 
-def skyhaul(*args):
-    """Run the installed ``skyhaul`` console script."""
-    if not SKYHAUL.exists():
-        pytest.skip(f"the skyhaul console script is not installed beside {sys.executable}")
-    return subprocess.run(
-        [str(SKYHAUL), *map(str, args)], capture_output=True, text=True, timeout=120
-    )
-
-
-def test_the_skyhaul_executable_refuses_a_non_monotone_plan(tmp_path):
+def test_the_skyhaul_executable_refuses_a_non_monotone_plan(skyhaul, tmp_path):
     """Real executable: exit 2, one stderr line naming file and field, no traceback or output."""
     out = tmp_path / "out"
     result = skyhaul("export-mission", EXP3_AFTER, BROKEN / "non-monotone-time.json", "--out", out)
@@ -251,7 +239,7 @@ def test_the_skyhaul_executable_refuses_a_non_monotone_plan(tmp_path):
     assert not out.exists()
 
 
-def test_the_skyhaul_executable_refuses_duplicate_vehicle_ids(tmp_path):
+def test_the_skyhaul_executable_refuses_duplicate_vehicle_ids(skyhaul, tmp_path):
     """Real executable on two vehicles named APP1: a one-line error and exit 2, no traceback."""
     out = tmp_path / "out"
     result = skyhaul(

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import csv
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -17,7 +15,6 @@ from skyhaul_opt.verifier import verify
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "instances" / "paper"
-SKYHAUL = Path(sys.executable).parent / "skyhaul"
 
 
 @pytest.mark.parametrize(("method", "name"), [("lns", "exp1-far"), ("two-step", "exp2")])
@@ -68,16 +65,10 @@ def test_methods_without_a_curve_are_refused():
         pareto_curve(read_instance(PAPER / "exp1-far.json"), "min-drone")
 
 
-def _skyhaul(*args):
-    if not SKYHAUL.exists():
-        pytest.skip("skyhaul console script not installed")
-    return subprocess.run([str(SKYHAUL), *map(str, args)], capture_output=True, text=True)
-
-
-def test_command_writes_the_csv_and_the_plot(tmp_path):
+def test_command_writes_the_csv_and_the_plot(skyhaul, tmp_path):
     """skyhaul solve --pareto writes the CSV (knee marked) and a PNG beside it."""
     out = tmp_path / "curve.csv"
-    result = _skyhaul("solve", PAPER / "exp1-far.json", "--method", "lns", "--pareto", out)
+    result = skyhaul("solve", PAPER / "exp1-far.json", "--method", "lns", "--pareto", out)
     assert result.returncode == 0, result.stderr
     rows = list(csv.DictReader(out.open()))
     assert [r["budget"] for r in rows] == ["0", "1", "2"]
@@ -95,19 +86,19 @@ def test_command_writes_the_csv_and_the_plot(tmp_path):
         (["--target-lambda", "0.5"], "does not combine with --target-lambda"),
     ],
 )
-def test_command_refuses_what_does_not_combine(tmp_path, extra, words):
+def test_command_refuses_what_does_not_combine(skyhaul, tmp_path, extra, words):
     """One line naming --pareto, exit 2, nothing written."""
     out = tmp_path / "curve.csv"
-    result = _skyhaul("solve", PAPER / "exp1-far.json", "--pareto", out, *extra)
+    result = skyhaul("solve", PAPER / "exp1-far.json", "--pareto", out, *extra)
     assert result.returncode == 2
     assert words in result.stderr and len(result.stderr.strip().splitlines()) == 1
     assert not out.exists()
 
 
 @pytest.mark.parametrize("name", ["curve.png", "curve", "."])
-def test_command_refuses_a_curve_file_not_named_csv(tmp_path, name):
+def test_command_refuses_a_curve_file_not_named_csv(skyhaul, tmp_path, name):
     """The CSV and its plot must not be one file: a name without .csv is refused in one line."""
-    result = _skyhaul("solve", PAPER / "exp1-far.json", "--pareto", tmp_path / name)
+    result = skyhaul("solve", PAPER / "exp1-far.json", "--pareto", tmp_path / name)
     assert result.returncode == 2
     assert "--pareto" in result.stderr and len(result.stderr.strip().splitlines()) == 1
     assert "Traceback" not in result.stderr

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import Protocol, cast
 
 import numpy as np
 
@@ -345,7 +345,10 @@ def solve_lns(
     best = (configuration, "two-step", stats)
     # Air-Part reaches the target exactly where two-step does (the same radial step)
     if error is None and not clock.expired():
-        left = None if clock.deadline is None else max(time_limit - clock.elapsed(), 0.0)
+        # the clock has a deadline exactly when it has a time limit
+        left = (
+            None if clock.deadline is None else max(cast(float, time_limit) - clock.elapsed(), 0.0)
+        )
         air_part = _air_part_seed(instance, level, left, limits)
         if air_part is not None:
             statistics["air_part_relays"] = air_part.relay_count
@@ -356,8 +359,8 @@ def solve_lns(
     if large_moves and not clock.expired():
         search = LocalSearch(instance, level, clock)
         search.stats = stats  # the polish continues the winning seed's record
-        configuration = search.run_large(Working(instance, configuration), large_moves)
-        configuration = configuration.configuration()
+        polished = search.run_large(Working(instance, configuration), large_moves)
+        configuration = polished.configuration()
     statistics.update(
         seed=seed_name,
         rounds=stats.rounds,

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator
+from typing import cast
 
 import numpy as np
 from scipy.optimize import minimize
@@ -176,8 +177,9 @@ def _plan(
         )
     if any(s is None for s in segments):
         return None
-    relays = 1 + sum(s.relays for s in segments)  # the split relay and each segment's
-    return relays, tuple(s.lengths for s in segments), segments
+    sized = cast("list[SizedChain]", segments)  # none is None (checked just above)
+    relays = 1 + sum(s.relays for s in sized)  # the split relay and each segment's
+    return relays, tuple(s.lengths for s in sized), sized
 
 
 def _with_trunk(

@@ -7,8 +7,6 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -24,7 +22,6 @@ from skyhaul_opt.verifier import verify
 
 ROOT = Path(__file__).resolve().parents[3]
 PAPER = ROOT / "instances" / "paper"
-SKYHAUL = Path(sys.executable).parent / "skyhaul"
 
 
 def test_exp1_far_needs_the_milps_two_relays():
@@ -153,20 +150,14 @@ def test_time_limit_bounds_the_run_and_says_so():
     assert verify(instance, output.configuration, target=1.0).feasible
 
 
-def _skyhaul(*args):
-    if not SKYHAUL.exists():
-        pytest.skip("skyhaul console script not installed")
-    return subprocess.run([str(SKYHAUL), *map(str, args)], capture_output=True, text=True)
-
-
-def test_command_line_solves_and_refuses_foreign_options(tmp_path):
+def test_command_line_solves_and_refuses_foreign_options(skyhaul, tmp_path):
     """skyhaul solve --method lns writes a verified solution; --budget is refused in one line."""
     out = tmp_path / "s.json"
-    result = _skyhaul("solve", PAPER / "exp1-far.json", "--method", "lns", "-o", out)
+    result = skyhaul("solve", PAPER / "exp1-far.json", "--method", "lns", "-o", out)
     assert result.returncode == 0, result.stderr
     assert "relays    2" in result.stdout
-    assert _skyhaul("verify", PAPER / "exp1-far.json", out, "--target-lambda", "1").returncode == 0
-    refused = _skyhaul("solve", PAPER / "exp1-far.json", "--method", "lns", "--budget", "1")
+    assert skyhaul("verify", PAPER / "exp1-far.json", out, "--target-lambda", "1").returncode == 0
+    refused = skyhaul("solve", PAPER / "exp1-far.json", "--method", "lns", "--budget", "1")
     assert refused.returncode == 2
     assert "--budget" in refused.stderr and len(refused.stderr.strip().splitlines()) == 1
 
