@@ -172,7 +172,8 @@ def _min_drone(instance: Instance, target_lambda: float, params, limits, hooks) 
     return solve_min_drone(instance)
 
 
-def _two_step(instance: Instance, target_lambda: float, params, limits, hooks) -> SolverOutput:
+def _radial(instance: Instance, target_lambda: float, params, limits, hooks, **extra):
+    """Two-step or Air-Part (``extra``: ``refine`` or ``contract=False``)."""
     from skyhaul_opt.heuristics.two_step import solve_two_step
 
     return solve_two_step(
@@ -180,26 +181,19 @@ def _two_step(instance: Instance, target_lambda: float, params, limits, hooks) -
         target_lambda,
         budget=params.budget,
         yaw_step_deg=params.yaw_step_deg,
-        refine=params.refine,
         time_limit=params.time_limit,
         progress=hooks.progress,
         limits=limits,
+        **extra,
     )
+
+
+def _two_step(instance: Instance, target_lambda: float, params, limits, hooks) -> SolverOutput:
+    return _radial(instance, target_lambda, params, limits, hooks, refine=params.refine)
 
 
 def _air_part(instance: Instance, target_lambda: float, params, limits, hooks) -> SolverOutput:
-    from skyhaul_opt.heuristics.two_step import solve_two_step
-
-    return solve_two_step(
-        instance,
-        target_lambda,
-        budget=params.budget,
-        yaw_step_deg=params.yaw_step_deg,
-        contract=False,
-        time_limit=params.time_limit,
-        progress=hooks.progress,
-        limits=limits,
-    )
+    return _radial(instance, target_lambda, params, limits, hooks, contract=False)
 
 
 def _maxcap(instance: Instance, target_lambda: float, params, limits, hooks) -> SolverOutput:

@@ -227,16 +227,6 @@ class Params:
                 raise _unknown(cls, name)
         return params
 
-    def record(self) -> dict[str, Any]:
-        """The parameters as a JSON-ready mapping, nested groups as mappings."""
-        return {
-            item.name: (
-                value.record() if isinstance(value := getattr(self, item.name), Params) else value
-            )
-            for item in dataclasses.fields(self)
-            if SPEC in item.metadata and not item.metadata[SPEC].repeated
-        }
-
 
 def _unknown(cls: type[Params], name: str) -> InputError:
     accepted = ", ".join(cls.names()) or "none"

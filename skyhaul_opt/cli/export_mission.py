@@ -15,7 +15,8 @@ from skyhaul_opt.instance import read_instance
 from skyhaul_opt.migration import read_plan
 from skyhaul_opt.missions import Home, MissionOptions, export_missions, parse_utc, write_export
 from skyhaul_opt.missions.build import MIN_MARGIN_S
-from skyhaul_opt.missions.export import MIN_FENCE_MARGIN_M, check_export_folder
+from skyhaul_opt.missions.export import MIN_FENCE_MARGIN_M
+from skyhaul_opt.missions.write import check_export_folder
 
 if TYPE_CHECKING:
     from skyhaul_opt.missions.build import Sync

@@ -276,3 +276,28 @@ def vehicle_mission(
         build.command(CONDITION_YAW, (end_heading, YAW_RATE_DEG_S, 0, 0), "phase 4: yaw")
     build.at(NAV_LOITER_UNLIM, x1, y1, operating, (0, 0, 0, end_heading), "hold position")
     return VehicleMission(vehicle.id, vehicle.role, home, home_local, build.items, departures)
+
+
+# A migration starts now or soon; these bounds only keep the barrier times (start + up to a
+# day of plan) inside what datetime can represent.
+FIRST_START_YEAR = 2000
+LAST_START_YEAR = 2200
+
+
+def parse_utc(text: str) -> dt.datetime:
+    """An ISO 8601 UTC time (``2026-12-14T10:00:00Z``) as an aware datetime."""
+    try:
+        value = dt.datetime.fromisoformat(text.replace("Z", "+00:00"))
+    except ValueError:
+        raise InputError(
+            "<argument>", "--start-utc", f"must be ISO 8601 like 2026-12-14T10:00:00Z, got {text!r}"
+        ) from None
+    if value.tzinfo is None or value.utcoffset() != dt.timedelta(0):
+        raise InputError("<argument>", "--start-utc", f"must be in UTC (end with Z), got {text!r}")
+    if not FIRST_START_YEAR <= value.year <= LAST_START_YEAR:
+        raise InputError(
+            "<argument>",
+            "--start-utc",
+            f"must lie in the years {FIRST_START_YEAR}-{LAST_START_YEAR}, got {text!r}",
+        )
+    return value

@@ -3,21 +3,17 @@
 Steps: re-check the plan's safety (the plan file may have been edited since it was written),
 check its timing against the instance's speeds, build every vehicle's items, check altitudes
 against the floor and ceiling (an error) and the autopilots' fence defaults (a warning), render
-the files, read every one back through the strict parser, and only then write them, each
-atomically, with ``missions.json`` last. Nothing is written when any check fails.
+the files and read every one back through the strict parser; :mod:`.write` then writes them,
+each atomically, with ``missions.json`` last. Nothing is written when any check fails.
 """
 
 from __future__ import annotations
 
-import datetime as dt
 import math
-import os
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Literal, cast
 
 from skyhaul_opt.errors import InputError, SkyhaulError
-from skyhaul_opt.fileio import dumps_json
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.migration.plan_file import PlanFile
 from skyhaul_opt.migration.safety import check_separation
@@ -34,7 +30,6 @@ from skyhaul_opt.missions.items import NAV_LAND, NAV_TAKEOFF
 from skyhaul_opt.missions.qgc_plan import plan_document, plan_text
 from skyhaul_opt.missions.strict import ParsedItem, parse_plan, parse_wpl
 from skyhaul_opt.missions.wpl import wpl_text
-from skyhaul_opt.safe_output import atomic_write_text, check_output_target
 
 # ArduCopter defaults: FENCE_ALT_MAX 100 m, FENCE_RADIUS 300 m (active once the fence is enabled)
 FENCE_ALT_MAX_DEFAULT_M = 100.0
@@ -310,95 +305,8 @@ def _manifest(instance, plan, file_format, options, times, missions, files, warn
     }
 
 
-def check_export_folder(directory: str | os.PathLike[str]) -> Path:
-    """The export folder, refused with one line when it exists and is not a folder.
-
-    Commands call it before any work; :func:`write_export` calls it again.
-    """
-    out = Path(directory)
-    if out.exists() and not out.is_dir():
-        raise InputError("<argument>", "--out", f"{out} exists and is not a folder")
-    return out
-
-
-def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path]:
-    """Write every mission file, then the manifest, each atomically; return the paths.
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> import skyhaul_opt as sk
-    >>> after = sk.read_instance("instances/paper/exp3-after.json")
-    >>> with tempfile.TemporaryDirectory() as folder:
-    ...     sk.write_plan(sk.plan_migration(after, None, sk.solve(after).configuration),
-    ...                   f"{folder}/plan.json")
-    ...     export = sk.export_missions(after, sk.read_plan(f"{folder}/plan.json"), "wpl")
-    ...     written = sk.write_export(export, f"{folder}/out")
-    ...     names = [p.name for p in written]
-    >>> names[-1], len(names)
-    ('missions.json', 5)
-    """
-    out = check_export_folder(directory)
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError("<argument>", "--out", f"cannot create {out}: {exc.strerror}") from None
-    stale = sorted(
-        p.name
-        for suffix in SUFFIX.values()
-        for p in out.glob(f"*{suffix}")
-        if p.name not in export.files
-    )
-    if stale:
-        raise InputError(
-            "<argument>",
-            "--out",
-            f"{out} holds mission files of another export ({', '.join(stale[:3])}): use an"
-            " empty folder",
-        )
-    # every target is checked before anything is touched: a folder, FIFO or device among
-    # them stops the export with the previous files (and manifest) as they were
-    manifest = check_output_target(out / "missions.json", "--out")
-    for name in export.files:
-        check_output_target(out / name, "--out")
-    if manifest is not None and manifest.exists():
-        manifest.unlink()  # no manifest until every file is written (a symlink keeps its link)
-    paths = []
-    for name, text in export.files.items():
-        atomic_write_text(out / name, text, option="--out")
-        paths.append(out / name)
-    atomic_write_text(out / "missions.json", dumps_json(export.manifest), option="--out")
-    paths.append(out / "missions.json")
-    return paths
-
-
 # A geofence nearer the flown path than GNSS position error trips the failsafe on noise, and a
 # vehicle that never leaves home (the GS) would get a fence of radius 0, which QGC refuses.
 MIN_FENCE_MARGIN_M = 5.0
 
-# A migration starts now or soon; these bounds only keep the barrier times (start + up to a
-# day of plan) inside what datetime can represent.
-FIRST_START_YEAR = 2000
-LAST_START_YEAR = 2200
-
-
-def parse_utc(text: str) -> dt.datetime:
-    """An ISO 8601 UTC time (``2026-12-14T10:00:00Z``) as an aware datetime."""
-    try:
-        value = dt.datetime.fromisoformat(text.replace("Z", "+00:00"))
-    except ValueError:
-        raise InputError(
-            "<argument>", "--start-utc", f"must be ISO 8601 like 2026-12-14T10:00:00Z, got {text!r}"
-        ) from None
-    if value.tzinfo is None or value.utcoffset() != dt.timedelta(0):
-        raise InputError("<argument>", "--start-utc", f"must be in UTC (end with Z), got {text!r}")
-    if not FIRST_START_YEAR <= value.year <= LAST_START_YEAR:
-        raise InputError(
-            "<argument>",
-            "--start-utc",
-            f"must lie in the years {FIRST_START_YEAR}-{LAST_START_YEAR}, got {text!r}",
-        )
-    return value
-
-
-__all__ = ["Export", "UnsafeExportError", "export_missions", "parse_utc", "write_export"]
+__all__ = ["Export", "UnsafeExportError", "export_missions"]
