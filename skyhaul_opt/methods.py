@@ -146,7 +146,8 @@ def needs_two_radio_relays(name: str) -> Callable[[Instance, Any, WorkLimits], N
             raise InputError(
                 instance.source,
                 "relays.radios",
-                f"{name} needs relays with at least 2 radios; use --method milp or min-drone",
+                f"{name} needs relays with at least 2 radios; use method='milp' or"
+                " method='min-drone'",
             )
         separation = math.degrees(best_separation(layout)[0])
         if separation < MIN_CHAIN_SEPARATION_DEG - 1e-9:
@@ -154,7 +155,7 @@ def needs_two_radio_relays(name: str) -> Callable[[Instance, Any, WorkLimits], N
                 instance.source,
                 "relays.offsets_deg",
                 f"{name} needs two relay radios at least {MIN_CHAIN_SEPARATION_DEG:g} deg apart"
-                f" (the widest pair here is {separation:.3g} deg); use --method milp",
+                f" (the widest pair here is {separation:.3g} deg); use method='milp'",
             )
 
     return check

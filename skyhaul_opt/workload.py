@@ -76,9 +76,7 @@ class WorkLimits:
         for item in fields(self):
             value = getattr(self, item.name)
             if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0:
-                raise InputError(
-                    "<argument>", f"--{item.name.replace('_', '-')}", f"must be > 0, got {value}"
-                )
+                raise InputError("<argument>", item.name, f"must be > 0, got {value}")
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
@@ -112,7 +110,7 @@ def _refuse(instance: Instance, method: str, what: str, estimate: float, limit: 
             instance.source,
             "",
             f"{method}: {what} is {show(estimate)}, more than the limit of {show(limit)};"
-            f" raise it with --{option.replace('_', '-')}",
+            f" raise it with {option}",
         )
 
 

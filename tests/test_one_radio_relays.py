@@ -41,7 +41,7 @@ def test_chain_methods_refuse_one_radio_relays_with_one_line(method):
         solve(_instance(), method, **({"budget": 2} if method == "air-part" else {}))
     assert str(caught.value) == (
         f"<document>: relays.radios: {method} needs relays with at least 2 radios;"
-        " use --method milp or min-drone"
+        " use method='milp' or method='min-drone'"
     )
     assert caught.value.exit_code == 2
 

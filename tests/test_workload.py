@@ -64,7 +64,7 @@ def test_a_far_application_is_refused_at_once_with_one_line(paper_instances, met
     message = str(caught.value)
     _one_line(message)
     assert message.startswith(f"exp1-far.json: {method}: ")
-    assert "more than the limit" in message and "raise it with --max-" in message
+    assert "more than the limit" in message and "raise it with max_" in message
     assert caught.value.exit_code == 2
 
 
@@ -92,7 +92,7 @@ def test_an_application_1e5_m_away_is_solved_within_the_default_limits(paper_ins
 def test_a_tiny_yaw_step_is_refused_before_any_work(paper_instances, method):
     """yaw_step_deg 1e-9 would mean 3.6e11 GS yaws: refused, naming max_yaw_candidates."""
     begin = time.perf_counter()
-    with pytest.raises(WorkLimitError, match=r"GS yaw candidates.*--max-yaw-candidates") as caught:
+    with pytest.raises(WorkLimitError, match=r"GS yaw candidates.*max_yaw_candidates") as caught:
         solve(paper_instances["exp1-far"], method, yaw_step_deg=1e-9)
     assert time.perf_counter() - begin < GENEROUS_S
     _one_line(str(caught.value))
@@ -110,7 +110,7 @@ def test_a_tiny_ring_step_is_refused_before_any_allocation(paper_instances, meth
     grid = GridParameters(ring_step_m=0.1, angle_step_deg=0.01)
     params = (MilpParams if method == "milp" else MilpSteinerParams)(grid=grid)
     begin = time.perf_counter()
-    with pytest.raises(WorkLimitError, match=r"grid points.*--max-grid-points") as caught:
+    with pytest.raises(WorkLimitError, match=r"grid points.*max_grid_points") as caught:
         solve(paper_instances["exp1-far"], method, params=params, **_unseeded(method))
     assert time.perf_counter() - begin < GENEROUS_S
     _one_line(str(caught.value))
@@ -120,7 +120,7 @@ def test_tables_too_large_for_the_memory_limit_are_refused_before_they_are_built
     paper_instances,
 ):
     """The table estimate (node pairs, yaw combinations) is checked after the grid."""
-    with pytest.raises(WorkLimitError, match=r"MILP tables' memory.*--max-table-mib"):
+    with pytest.raises(WorkLimitError, match=r"MILP tables' memory.*max_table_mib"):
         solve(paper_instances["exp1-far"], "milp", max_table_mib=0.1, auto_seed=False)
 
 
@@ -188,5 +188,5 @@ def test_zero_max_hop_and_negative_relay_limit_are_input_errors(paper_instances)
 
 def test_work_limits_must_be_positive():
     """A zero or negative limit is an argument error naming the option."""
-    with pytest.raises(InputError, match="--max-grid-points: must be > 0"):
+    with pytest.raises(InputError, match="<argument>: max_grid_points: must be > 0"):
         WorkLimits(max_grid_points=0)

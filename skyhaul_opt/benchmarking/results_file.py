@@ -75,7 +75,7 @@ class ResultsFile:
                 str(self.path),
                 "header",
                 "the file has other columns than this benchmark writes: move it away or"
-                " use another --out",
+                " use another out=FOLDER",
             )
         groups: dict[str, list[dict[str, str]]] = {}
         for row in reader:

@@ -136,7 +136,7 @@ def open_run_folder(out: Path, kind: str, fresh: bool) -> RunFolder:
         holds files of its own.
     """
     if out.exists() and not out.is_dir():
-        raise InputError("<argument>", "--out", f"{out} exists and is not a folder")
+        raise InputError("<argument>", "out", f"{out} exists and is not a folder")
     staging = staging_folder(out, kind)
     if staging.exists() and not staging.is_dir():
         raise InputError(str(staging), "staging folder", "exists and is not a folder")

@@ -24,6 +24,7 @@ from skyhaul_opt.cli import (
     solve,
     verify,
 )
+from skyhaul_opt.cli.flag_words import cli_message, command_flags
 from skyhaul_opt.errors import SkyhaulError
 
 COMMANDS = (solve, verify, plot, migrate, export_mission, generate, bench, schema, capacity)
@@ -52,14 +53,29 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def _chosen_parser(parser: argparse.ArgumentParser, args: argparse.Namespace):
+    """The (sub-)subcommand's parser that parsed ``args`` (``capacity fit``: fit's)."""
+    while True:
+        # argparse keeps a parser's subcommands only in its (long-stable) _actions
+        found = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+        name = getattr(args, found[0].dest, None) if found else None
+        if name is None:
+            return parser
+        parser = found[0].choices[name]
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``skyhaul`` with ``argv`` (default: the process arguments); return the exit code."""
+    """Run ``skyhaul`` with ``argv`` (default: the process arguments); return the exit code.
+
+    An error is printed in the command line's words: the parameters it names become flags.
+    """
     parser = build_parser(argv)
     args = parser.parse_args(argv)
     try:
         return int(args.run(args))
     except SkyhaulError as exc:
-        print(f"{exc}", file=sys.stderr)
+        flags = command_flags(_chosen_parser(parser, args), args)
+        print(cli_message(exc, flags), file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)

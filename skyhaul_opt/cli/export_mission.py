@@ -66,7 +66,9 @@ def register(commands: argparse._SubParsersAction) -> None:
         metavar="M",
         help=f"geofence margin (m, at least {MIN_FENCE_MARGIN_M:g}; default 30)",
     )
-    parser.set_defaults(run=run)
+    # the names export_missions and MissionOptions give these options in their errors
+    library = {"homes": "--home", "margin_s": "--margin", "fence_margin_m": "--fence-margin"}
+    parser.set_defaults(run=run, library_flags=library)
 
 
 def _home(text: str) -> tuple[str, Home]:

@@ -48,7 +48,7 @@ def register(commands: argparse._SubParsersAction) -> None:
         " radio cap)), enough+K or N (default: the suite's own rule); the suite is named after"
         " the rule, e.g. paradise-enough1 or paradise-gs4",
     )
-    parser.set_defaults(run=run)
+    parser.set_defaults(run=run, library_flags={"folder": "--out"})  # write_suite's name
 
 
 def run(args: argparse.Namespace) -> int:

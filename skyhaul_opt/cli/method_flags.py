@@ -130,6 +130,15 @@ def _given(args: argparse.Namespace) -> dict[str, Any]:
     return {k[len(PREFIX) :]: v for k, v in vars(args).items() if k.startswith(PREFIX)}
 
 
+def parameter_flags() -> dict[str, str]:
+    """Every method parameter's name and its flag (``yaw_step_deg`` -> ``--yaw-step``)."""
+    return {
+        item.name: flag_of(item)
+        for entry in METHODS.values()
+        for _, item in flat_fields(entry.params)
+    }
+
+
 def flag_value(args: argparse.Namespace, flag: str) -> Any:
     """The value of a parameter flag given on the command line (``None`` when not given)."""
     return _given(args).get(flag)

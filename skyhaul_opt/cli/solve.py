@@ -9,7 +9,13 @@ from collections.abc import Sequence
 
 from skyhaul_opt import logs
 from skyhaul_opt.cli.arguments import LAMBDA
-from skyhaul_opt.cli.method_flags import add_method_flags, chosen_method, method_params, work_limits
+from skyhaul_opt.cli.method_flags import (
+    add_method_flags,
+    chosen_method,
+    method_params,
+    parameter_flags,
+    work_limits,
+)
 from skyhaul_opt.cli.pareto import add_pareto_argument, pareto_targets, run_pareto
 from skyhaul_opt.configuration.files import write_solution
 from skyhaul_opt.instance import read_instance
@@ -51,7 +57,7 @@ def register(commands: argparse._SubParsersAction, argv: Sequence[str] | None = 
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     add_method_flags(parser, shown)
     add_pareto_argument(parser)
-    parser.set_defaults(run=run)
+    parser.set_defaults(run=run, library_flags=parameter_flags())
 
 
 def run_options(args: argparse.Namespace) -> dict:

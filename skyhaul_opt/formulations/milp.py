@@ -86,19 +86,19 @@ class MilpOptions:
 
     def __post_init__(self) -> None:
         if self.build not in BUILD_PATHS:
-            raise InputError("<argument>", "--build", f"must be matrix or pyomo, got {self.build}")
+            raise InputError("<argument>", "build", f"must be matrix or pyomo, got {self.build}")
         if self.budget is not None and self.budget < 0:
-            raise InputError("<argument>", "--budget", f"must be >= 0, got {self.budget}")
+            raise InputError("<argument>", "budget", f"must be >= 0, got {self.budget}")
         if self.relay_limit is not None and (
             isinstance(self.relay_limit, bool)
             or not isinstance(self.relay_limit, int)
             or self.relay_limit < 0
         ):
             raise InputError(
-                "<argument>", "--relay-limit", f"must be an integer >= 0, got {self.relay_limit}"
+                "<argument>", "relay_limit", f"must be an integer >= 0, got {self.relay_limit}"
             )
         if self.write_model and Path(self.write_model).suffix.lower() not in (".mps", ".lp"):
-            raise InputError("<argument>", "--write-model", "the file must end in .mps or .lp")
+            raise InputError("<argument>", "write_model", "the file must end in .mps or .lp")
 
     def record(self) -> dict:
         """The options as recorded in the solution file."""
@@ -269,7 +269,7 @@ def solve_milp(
                 lambda temporary: built.model.write(
                     str(temporary), io_options={"symbolic_solver_labels": True}
                 ),
-                option="--write-model",
+                option="write_model",
                 suffix=Path(options.write_model).suffix,
             )
         outcome = solve_pyomo(built, options.solver, options.settings, start)

@@ -112,7 +112,7 @@ def _solve_factory(built: PyomoDCR, solver: str, settings: SolverSettings, warm:
     opt = pyo.SolverFactory(solver)
     if opt is None or not opt.available(exception_flag=False):
         raise InputError(
-            "<argument>", "--solver", f'solver "{solver}" is not installed or not known to Pyomo'
+            "<argument>", "solver", f'solver "{solver}" is not installed or not known to Pyomo'
         )
     names = _OPTION_NAMES.get(solver, (None, None, None))
     for name, value in zip(

@@ -40,7 +40,7 @@ class RunClock:
         if time_limit is not None and (
             isinstance(time_limit, bool) or not math.isfinite(time_limit) or time_limit < 0
         ):
-            raise InputError("<argument>", "--time-limit", f"must be >= 0, got {time_limit}")
+            raise InputError("<argument>", "time_limit", f"must be >= 0, got {time_limit}")
         self.start = time.perf_counter()
         self.deadline = None if time_limit is None else self.start + time_limit
         self.time_limit = time_limit

@@ -187,7 +187,7 @@ def solve_matrix_model(
         atomic_write_with(
             write_to,
             lambda temporary: solver.writeModel(str(temporary)),
-            option="--write-model",
+            option="write_model",
             suffix=Path(write_to).suffix,
         )
     accepted = None

@@ -107,14 +107,14 @@ class MissionOptions:
         """Refuse combinations the autopilots cannot fly."""
         if self.sync == "utc" and self.firmware == "px4":
             raise InputError(
-                "<argument>", "--sync", "PX4 has no absolute-time delay; use --sync hold"
+                "<argument>", "sync", "PX4 has no absolute-time delay; use sync='hold'"
             )
         if self.sync == "utc" and self.start_utc is None:
-            raise InputError("<argument>", "--start-utc", "--sync utc needs the start time")
+            raise InputError("<argument>", "start_utc", "sync='utc' needs the start time")
         if not (math.isfinite(self.margin_s) and self.margin_s >= MIN_MARGIN_S):
             raise InputError(
                 "<argument>",
-                "--margin",
+                "margin_s",
                 f"must be at least {MIN_MARGIN_S:g} s (holds are whole seconds), got"
                 f" {self.margin_s:g}",
             )
@@ -290,14 +290,14 @@ def parse_utc(text: str) -> dt.datetime:
         value = dt.datetime.fromisoformat(text.replace("Z", "+00:00"))
     except ValueError:
         raise InputError(
-            "<argument>", "--start-utc", f"must be ISO 8601 like 2026-12-14T10:00:00Z, got {text!r}"
+            "<argument>", "start_utc", f"must be ISO 8601 like 2026-12-14T10:00:00Z, got {text!r}"
         ) from None
     if value.tzinfo is None or value.utcoffset() != dt.timedelta(0):
-        raise InputError("<argument>", "--start-utc", f"must be in UTC (end with Z), got {text!r}")
+        raise InputError("<argument>", "start_utc", f"must be in UTC (end with Z), got {text!r}")
     if not FIRST_START_YEAR <= value.year <= LAST_START_YEAR:
         raise InputError(
             "<argument>",
-            "--start-utc",
+            "start_utc",
             f"must lie in the years {FIRST_START_YEAR}-{LAST_START_YEAR}, got {text!r}",
         )
     return value

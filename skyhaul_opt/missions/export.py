@@ -76,7 +76,7 @@ def _check_homes(plan: PlanFile, options: MissionOptions, frame: LocalFrame) -> 
         if off > HOME_TOLERANCE_M:
             raise InputError(
                 "<argument>",
-                "--home",
+                "homes",
                 f"{vehicle.id} takes off from its depot slot ({vehicle.start.x:.1f},"
                 f" {vehicle.start.y:.1f}) m; its home must be there, not {off:.1f} m away",
             )
@@ -182,7 +182,7 @@ def export_missions(
     if not (math.isfinite(fence_margin_m) and fence_margin_m >= MIN_FENCE_MARGIN_M):
         raise InputError(
             "<argument>",
-            "--fence-margin",
+            "fence_margin_m",
             f"must be at least {MIN_FENCE_MARGIN_M:g} m, got {fence_margin_m:g}",
         )
     if instance.origin is None:
@@ -192,7 +192,9 @@ def export_missions(
             'mission export needs the GS take-off point\'s lat, lon and AMSL (add "origin")',
         )
     if file_format == "wpl" and options.firmware == "px4":
-        raise InputError("<argument>", "--format", "PX4 has no WPL home row: use --format plan")
+        raise InputError(
+            "<argument>", "file_format", "PX4 has no WPL home row: use file_format='plan'"
+        )
     if plan.instance != instance.name:
         raise InputError(
             instance.source,
@@ -201,7 +203,7 @@ def export_missions(
         )
     unknown = sorted(set(options.homes) - {v.id for v in plan.vehicles})
     if unknown:
-        raise InputError("<argument>", "--home", f"no vehicle {unknown[0]!r} in the plan")
+        raise InputError("<argument>", "homes", f"no vehicle {unknown[0]!r} in the plan")
     frame = LocalFrame(instance.origin)
     _check_homes(plan, options, frame)
     lifts = {v: home.amsl - instance.origin.amsl for v, home in options.homes.items()}

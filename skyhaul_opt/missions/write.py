@@ -23,7 +23,7 @@ def check_export_folder(directory: str | os.PathLike[str]) -> Path:
     """
     out = Path(directory)
     if out.exists() and not out.is_dir():
-        raise InputError("<argument>", "--out", f"{out} exists and is not a folder")
+        raise InputError("<argument>", "out", f"{out} exists and is not a folder")
     return out
 
 
@@ -48,7 +48,7 @@ def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise InputError("<argument>", "--out", f"cannot create {out}: {exc.strerror}") from None
+        raise InputError("<argument>", "out", f"cannot create {out}: {exc.strerror}") from None
     stale = sorted(
         p.name
         for suffix in SUFFIX.values()
@@ -58,21 +58,21 @@ def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path
     if stale:
         raise InputError(
             "<argument>",
-            "--out",
+            "out",
             f"{out} holds mission files of another export ({', '.join(stale[:3])}): use an"
             " empty folder",
         )
     # every target is checked before anything is touched: a folder, FIFO or device among
     # them stops the export with the previous files (and manifest) as they were
-    manifest = check_output_target(out / "missions.json", "--out")
+    manifest = check_output_target(out / "missions.json", "out")
     for name in export.files:
-        check_output_target(out / name, "--out")
+        check_output_target(out / name, "out")
     if manifest is not None and manifest.exists():
         manifest.unlink()  # no manifest until every file is written (a symlink keeps its link)
     paths = []
     for name, text in export.files.items():
-        atomic_write_text(out / name, text, option="--out")
+        atomic_write_text(out / name, text, option="out")
         paths.append(out / name)
-    atomic_write_text(out / "missions.json", dumps_json(export.manifest), option="--out")
+    atomic_write_text(out / "missions.json", dumps_json(export.manifest), option="out")
     paths.append(out / "missions.json")
     return paths

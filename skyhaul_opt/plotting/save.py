@@ -55,7 +55,9 @@ def image_format(path: str | os.PathLike[str], option: str = "", format: str | N
     listing = ", ".join(known)
     if format is None:
         if os.fspath(path) == STDOUT:
-            raise InputError(label, "", "standard output needs an explicit image format (--format)")
+            raise InputError(
+                label, "", "standard output needs an explicit image format (e.g. format='png')"
+            )
         suffix = Path(path).suffix
         if not suffix:
             problem = f"has no file extension to name the image format (one of {listing})"

@@ -72,7 +72,7 @@ def paradise_variant(name: str, gs_radios: GsRadios | None) -> GsRadios:
     if name not in PARADISE_RULES:
         known = ", ".join(PARADISE_RULES)
         problem = f"applies to the paradise suites only ({known}), not {name!r}"
-        raise InputError("<argument>", "--gs-radios", problem)
+        raise InputError("<argument>", "gs_radios", problem)
     return PARADISE_RULES[name] if gs_radios is None else gs_radios
 
 
@@ -131,7 +131,7 @@ def write_suite(
     """
     folder = Path(out)
     if folder.exists() and not folder.is_dir():
-        raise InputError("<argument>", "--out", f"{folder} exists and is not a folder")
+        raise InputError("<argument>", "folder", f"{folder} exists and is not a folder")
     folder.mkdir(parents=True, exist_ok=True)
     files = []
     for document in documents:

@@ -267,7 +267,7 @@ def paradise_document(
     radios = gs_radios.radios(total, cap)
     if isinstance(radios, int) and radios > MAX_RADIOS:
         problem = f"{gs_radios.text} gives {radios} GS radios for {name}, more than {MAX_RADIOS}"
-        raise InputError("<argument>", "--gs-radios", problem)
+        raise InputError("<argument>", "gs_radios", problem)
     return {
         "name": name,
         "description": (

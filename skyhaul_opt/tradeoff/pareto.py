@@ -159,7 +159,9 @@ def pareto_curve(
         When the method finds no configuration at all.
     """
     if method not in PARETO_METHODS:
-        raise InputError("<argument>", "--method", f"--pareto takes {', '.join(PARETO_METHODS)}")
+        raise InputError(
+            "<argument>", "method", f"the relays-vs-lambda curve takes {', '.join(PARETO_METHODS)}"
+        )
     options = dict(options or {})
     progress = progress or PROGRESS.info
     runs = _Runs(instance, method, options)

@@ -125,7 +125,7 @@ def test_a_file_with_other_columns_is_an_input_error(tmp_path):
     with pytest.raises(InputError) as caught:
         ResultsFile(path, FIELDS).completed()
     assert caught.value.source == str(path) and caught.value.path == "header"
-    assert "--out" in caught.value.problem
+    assert "use another out=FOLDER" in caught.value.problem
     assert path.read_text() == original
 
 

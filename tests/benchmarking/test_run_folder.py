@@ -82,9 +82,9 @@ def test_a_staging_folder_with_foreign_files_is_a_one_line_error(tmp_path):
 
 
 def test_out_naming_a_file_is_refused(tmp_path):
-    """--out naming an existing file is an InputError naming --out."""
+    """An out folder naming an existing file is an InputError naming the out parameter."""
     (tmp_path / "f").write_text("")
-    with pytest.raises(InputError, match="--out"):
+    with pytest.raises(InputError, match="<argument>: out: "):
         open_run_folder(tmp_path / "f", "gap", fresh=False)
 
 

@@ -36,18 +36,18 @@ def test_a_fence_margin_below_gnss_error_is_refused(exp3, margin):
     instance, plan, _ = exp3
     with pytest.raises(InputError) as caught:
         export_missions(instance, plan, "plan", MissionOptions(), fence_margin_m=margin)
-    assert caught.value.path == "--fence-margin"
+    assert caught.value.path == "fence_margin_m"
 
 
 @pytest.mark.parametrize(
     ("file_format", "options", "field"),
     [
-        ("wpl", MissionOptions("px4"), "--format"),
-        ("plan", MissionOptions("px4", "utc", START), "--sync"),
-        ("plan", MissionOptions("ardupilot", "utc"), "--start-utc"),
-        ("plan", MissionOptions("ardupilot", "hold", margin_s=1.0), "--margin"),
-        ("plan", MissionOptions("ardupilot", "hold", margin_s=float("nan")), "--margin"),
-        ("plan", MissionOptions(homes={"nobody": Home(40, -74, 0)}), "--home"),
+        ("wpl", MissionOptions("px4"), "file_format"),
+        ("plan", MissionOptions("px4", "utc", START), "sync"),
+        ("plan", MissionOptions("ardupilot", "utc"), "start_utc"),
+        ("plan", MissionOptions("ardupilot", "hold", margin_s=1.0), "margin_s"),
+        ("plan", MissionOptions("ardupilot", "hold", margin_s=float("nan")), "margin_s"),
+        ("plan", MissionOptions(homes={"nobody": Home(40, -74, 0)}), "homes"),
     ],
 )
 def test_combinations_the_autopilots_cannot_fly_are_refused(exp3, file_format, options, field):

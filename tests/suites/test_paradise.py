@@ -329,10 +329,10 @@ def test_a_fixed_rule_gives_n_radios_to_every_instance(zones):
 
 
 def test_a_rule_giving_more_radios_than_the_format_allows_is_an_input_error(zones):
-    """enough+55 on a 20-application draw needs more than 64 radios: InputError, --gs-radios."""
+    """enough+55 on a 20-application draw needs more than 64 radios: InputError naming gs_radios."""
     with pytest.raises(InputError) as caught:
         paradise_document(1, zones, 0, 0, 20, parse_gs_radios("enough+55"))
-    assert caught.value.path == "--gs-radios"
+    assert caught.value.path == "gs_radios"
     assert "more than 64" in caught.value.problem
 
 

@@ -61,7 +61,7 @@ def test_knee_is_the_point_farthest_above_the_chord():
 
 def test_methods_without_a_curve_are_refused():
     """min-drone has no relay count to vary: a one-line input error."""
-    with pytest.raises(InputError, match="--pareto"):
+    with pytest.raises(InputError, match="<argument>: method: the relays-vs-lambda curve takes"):
         pareto_curve(read_instance(PAPER / "exp1-far.json"), "min-drone")
 
 
