@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from skyhaul_opt.configuration.model import SolverOutput
-from skyhaul_opt.errors import InputError, SkyhaulError
+from skyhaul_opt.errors import InputError, SkyhaulError, TargetNotMetError
 from skyhaul_opt.formulations.params import MilpParams, MilpSteinerParams
 from skyhaul_opt.heuristics.min_drone import solve_min_drone
 from skyhaul_opt.heuristics.params import (
@@ -173,19 +173,51 @@ def _min_drone(instance: Instance, target_lambda: float, params, limits, hooks) 
     return solve_min_drone(instance)
 
 
+def _init_deploy(params) -> contextlib.AbstractContextManager:
+    """The context that runs Init_Deploy with the solver ``params.init_deploy`` names."""
+    if params.init_deploy == "multiplier":
+        return contextlib.nullcontext()
+    from skyhaul_opt.formulations.init_deploy_cvx import relax_cvx
+    from skyhaul_opt.heuristics.init_deploy import relaxation_solver
+
+    return relaxation_solver(relax_cvx)
+
+
+def _with_init_deploy(run: Callable[[], SolverOutput], params) -> SolverOutput:
+    """``run()`` under ``params.init_deploy``; a non-default solver is recorded in the output.
+
+    The default is not recorded, so that solution files are those of before the choice.
+    """
+
+    def recorded(output: SolverOutput) -> SolverOutput:
+        if params.init_deploy == "multiplier" or output is None:
+            return output
+        return replace(output, parameters={**output.parameters, "init_deploy": params.init_deploy})
+
+    try:
+        with _init_deploy(params):
+            return recorded(run())
+    except TargetNotMetError as error:
+        error.output = recorded(error.output)
+        raise
+
+
 def _radial(instance: Instance, target_lambda: float, params, limits, hooks, **extra):
     """Two-step or Air-Part (``extra``: ``refine`` or ``contract=False``)."""
     from skyhaul_opt.heuristics.two_step import solve_two_step
 
-    return solve_two_step(
-        instance,
-        target_lambda,
-        budget=params.budget,
-        yaw_step_deg=params.yaw_step_deg,
-        time_limit=params.time_limit,
-        progress=hooks.progress,
-        limits=limits,
-        **extra,
+    return _with_init_deploy(
+        lambda: solve_two_step(
+            instance,
+            target_lambda,
+            budget=params.budget,
+            yaw_step_deg=params.yaw_step_deg,
+            time_limit=params.time_limit,
+            progress=hooks.progress,
+            limits=limits,
+            **extra,
+        ),
+        params,
     )
 
 
@@ -200,13 +232,16 @@ def _air_part(instance: Instance, target_lambda: float, params, limits, hooks) -
 def _maxcap(instance: Instance, target_lambda: float, params, limits, hooks) -> SolverOutput:
     from skyhaul_opt.heuristics.maxcap import solve_maxcap
 
-    return solve_maxcap(
-        instance,
-        target_lambda,
-        yaw_step_deg=params.yaw_step_deg,
-        time_limit=params.time_limit,
-        progress=hooks.progress,
-        limits=limits,
+    return _with_init_deploy(
+        lambda: solve_maxcap(
+            instance,
+            target_lambda,
+            yaw_step_deg=params.yaw_step_deg,
+            time_limit=params.time_limit,
+            progress=hooks.progress,
+            limits=limits,
+        ),
+        params,
     )
 
 

@@ -16,7 +16,8 @@ aligned range carrying ``T_k`` (every later hop is aligned). This module solves 
 and ``sum_k T_k / Cap_k(h_k(mu))`` falls with ``mu``: safeguarded Newton steps on ``log mu``
 outside, on each ``h_k`` inside. The cvxpy + Clarabel form of the same
 program, :func:`skyhaul_opt.formulations.init_deploy_cvx.relax_cvx`, is the reference the
-tests compare against.
+tests compare against, and a user's choice (``init_deploy="convex"`` of the radial methods):
+:func:`relaxation_solver` makes it the one the sector planner calls during a run.
 
 References
 ----------
@@ -25,7 +26,10 @@ R. K. Sheshadri et al., "SkyHaul", section "SkyHaul Design", Init_Deploy.
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -205,3 +209,36 @@ def relax(hops: FirstHops, shortest: float, margin: float = 0.0) -> np.ndarray |
 def relaxed_hops(hops: FirstHops, h: np.ndarray) -> float:
     """The relaxation's objective ``sum_k w_k / h_k`` (fractional hop count)."""
     return float(np.sum(hops.weight / h))
+
+
+Relaxation = Callable[[FirstHops, float, float], np.ndarray | None]
+"""A solver of the relaxation: ``(hops, shortest, margin)`` -> hop lengths or ``None``."""
+
+# a context variable, like numpy's errstate: the solver of the run in progress, without
+# threading it through every radial function; each thread and task has its own
+_SOLVER: contextvars.ContextVar[Relaxation] = contextvars.ContextVar(
+    "skyhaul_opt.init_deploy", default=relax
+)
+
+
+def current_relaxation() -> Relaxation:
+    """The relaxation solver the sector planner calls now (:func:`relax` unless changed)."""
+    return _SOLVER.get()
+
+
+@contextlib.contextmanager
+def relaxation_solver(solver: Relaxation) -> Iterator[None]:
+    """Make ``solver`` the relaxation solver inside the ``with`` block (this thread only).
+
+    Examples
+    --------
+    >>> from skyhaul_opt.heuristics.init_deploy import current_relaxation, relax
+    >>> with relaxation_solver(relax):
+    ...     current_relaxation() is relax
+    True
+    """
+    token = _SOLVER.set(solver)
+    try:
+        yield
+    finally:
+        _SOLVER.reset(token)

@@ -42,6 +42,19 @@ def yaw_step_deg() -> Any:
     )
 
 
+INIT_DEPLOY_SOLVERS = ("multiplier", "convex")
+
+
+def init_deploy() -> Any:
+    """The ``init_deploy`` field: which solver sizes the hops of a sector's chains."""
+    return parameter(
+        "multiplier",
+        help="Init_Deploy's relaxation solver: multiplier (the exact 1-D multiplier search,"
+        " fast) or convex (the same convex program in cvxpy + Clarabel, the reference; slower)",
+        choices=INIT_DEPLOY_SOLVERS,
+    )
+
+
 def time_limit(default: float | None, what: str) -> Any:
     """The ``time_limit`` field of a method that searches."""
     return parameter(
@@ -62,6 +75,7 @@ class TwoStepParams(Params):
 
     budget: int | None = budget()
     yaw_step_deg: float = yaw_step_deg()
+    init_deploy: str = init_deploy()
     refine: bool = parameter(
         True,
         help="contract also at refined points between the paper's candidate points",
@@ -77,6 +91,7 @@ class AirPartParams(Params):
 
     budget: int | None = budget()
     yaw_step_deg: float = yaw_step_deg()
+    init_deploy: str = init_deploy()
     time_limit: float | None = time_limit(None, SEARCH_STOPS)
 
 
@@ -85,6 +100,7 @@ class MaxCapParams(Params):
     """Parameters of ``maxcap`` (one chain per session sized in isolation)."""
 
     yaw_step_deg: float = yaw_step_deg()
+    init_deploy: str = init_deploy()
     time_limit: float | None = time_limit(None, SEARCH_STOPS)
 
 

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from skyhaul_opt.geometry import wrap_angle
-from skyhaul_opt.heuristics.init_deploy import FirstHops, relax
+from skyhaul_opt.heuristics.init_deploy import FirstHops, current_relaxation
 from skyhaul_opt.heuristics.zigzag import first_hop_bearing, hop_length
 from skyhaul_opt.instance.model import Application, Instance
 from skyhaul_opt.margins import CAPACITY_MARGIN_MBPS as CAPACITY
@@ -131,7 +131,7 @@ class SectorPlanner:
             )
             # the relaxation sizes the hops; the shares below check them with the margin
             hops = FirstHops(weight, self.loads, alphas, longest, self.instance.profile)
-            h = relax(hops, shortest, CAPACITY)
+            h = current_relaxation()(hops, shortest, CAPACITY)
             if h is None:
                 return None
         plans = [
