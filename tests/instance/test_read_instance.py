@@ -111,11 +111,13 @@ def test_shipped_schema_is_the_generated_one_and_accepts_the_instances():
     shipped = json.loads((ROOT / "docs/instance.schema.json").read_text())
     assert shipped == json.loads(json.dumps(instance_json_schema()))
     jsonschema.Draft202012Validator.check_schema(shipped)
+    # one validator for all files: jsonschema.validate() would check the schema again per file
+    validator = jsonschema.Draft202012Validator(shipped)
     checked = 0
     for path in sorted((ROOT / "instances").rglob("*.json")):
         if path.parent.name == "radios" or path.name == "suite.json":
             continue
-        jsonschema.validate(json.loads(path.read_text()), shipped)
+        validator.validate(json.loads(path.read_text()))
         checked += 1
     assert checked >= 5 + 48 + 420
 
