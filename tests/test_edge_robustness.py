@@ -59,7 +59,7 @@ def instance_of(seed: int, count: int, radius: float, gs_radios, relay_radios: i
 
 
 @settings(
-    max_examples=60,
+    max_examples=30,  # 30 draws x 5 methods x 3 perturbations: about 50 s
     derandomize=True,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow],

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import functools
 from pathlib import Path
 
 import pytest
@@ -17,6 +18,12 @@ ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "instances" / "paper"
 
 
+@functools.cache
+def _curve(method: str, name: str):
+    # computed once per module: lns's curve on exp1-far takes about 12 s and two tests read it
+    return pareto_curve(read_instance(PAPER / f"{name}.json"), method)
+
+
 @pytest.mark.parametrize(("method", "name"), [("lns", "exp1-far"), ("two-step", "exp2")])
 def test_curve_is_monotone_verified_and_ends_at_the_methods_solve(method, name):
     """More relays never lower the best lambda, and the last point is the method's solve.
@@ -24,7 +31,7 @@ def test_curve_is_monotone_verified_and_ends_at_the_methods_solve(method, name):
     Every point's configuration has at most its budget of relays and verifies at its lambda.
     """
     instance = read_instance(PAPER / f"{name}.json")
-    curve = pareto_curve(instance, method)
+    curve = _curve(method, name)
     lams = [p.lam for p in curve.points]
     assert lams == sorted(lams)
     for point in curve.points:
@@ -44,7 +51,7 @@ def test_exp1_far_lns_curve_matches_the_paper_and_the_milp():
     No relay is MinDrone's 0.11; the paper's one relay restores ~800 of 900 Mbps; two relays
     are the MILP's count at lambda 1.
     """
-    curve = pareto_curve(read_instance(PAPER / "exp1-far.json"), "lns")
+    curve = _curve("lns", "exp1-far")
     assert [p.budget for p in curve.points] == [0, 1, 2]
     assert curve.points[0].lam == pytest.approx(0.1119, abs=1e-3)
     assert curve.points[1].lam > 0.75
