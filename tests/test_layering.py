@@ -23,6 +23,7 @@ LAYERS: list[set[str]] = [
     {"statistics", "methods"},
     {"result", "solving"},
     {"tradeoff", "suites", "migration", "missions"},
+    {"adaptation"},  # the control loop: solves, verifies, migrates
     {"benchmarking"},
     {"cli", "__main__"},
 ]

@@ -20,6 +20,7 @@ from skyhaul_opt.cli import (
     generate,
     migrate,
     plot,
+    replay,
     schema,
     solve,
     verify,
@@ -27,7 +28,18 @@ from skyhaul_opt.cli import (
 from skyhaul_opt.cli.flag_words import cli_message, command_flags
 from skyhaul_opt.errors import SkyhaulError
 
-COMMANDS = (solve, verify, plot, migrate, export_mission, generate, bench, schema, capacity)
+COMMANDS = (
+    solve,
+    verify,
+    plot,
+    migrate,
+    export_mission,
+    replay,
+    generate,
+    bench,
+    schema,
+    capacity,
+)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -9,6 +9,7 @@ from skyhaul_opt.fileio import dumps_json
 
 def schemas() -> dict[str, dict]:
     """JSON Schemas of the file formats, generated from their typed models."""
+    from skyhaul_opt.adaptation.scenario_file import scenario_json_schema
     from skyhaul_opt.capacity.profile_file import ProfileFile
     from skyhaul_opt.configuration.files import SolutionFile
     from skyhaul_opt.instance.schema import instance_json_schema
@@ -18,6 +19,7 @@ def schemas() -> dict[str, dict]:
         "instance": instance_json_schema(),
         "solution": {"$schema": draft, **SolutionFile.model_json_schema()},
         "profile": {"$schema": draft, **ProfileFile.model_json_schema()},
+        "scenario": scenario_json_schema(),
     }
 
 
@@ -28,7 +30,7 @@ def register(commands: argparse._SubParsersAction) -> None:
         "format",
         nargs="?",
         default="instance",
-        choices=("instance", "solution", "profile"),
+        choices=("instance", "solution", "profile", "scenario"),
         help="which format (default: instance)",
     )
     parser.set_defaults(run=run)

@@ -211,8 +211,12 @@ def read_plan(path: str | os.PathLike[str]) -> PlanFile:
     InputError
         Naming the file and the field.
     """
-    source = Path(path).name
-    plan = validate(PlanFile, read_json(path), source)
+    return plan_from_document(read_json(path), Path(path).name)
+
+
+def plan_from_document(document: Any, source: str = "<document>") -> PlanFile:
+    """Validate a plan document as :func:`read_plan` validates a file (one-line errors)."""
+    plan = validate(PlanFile, document, source)
     _check_consistency(plan, source)
     return plan
 

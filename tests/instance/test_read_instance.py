@@ -115,7 +115,7 @@ def test_shipped_schema_is_the_generated_one_and_accepts_the_instances():
     validator = jsonschema.Draft202012Validator(shipped)
     checked = 0
     for path in sorted((ROOT / "instances").rglob("*.json")):
-        if path.parent.name == "radios" or path.name == "suite.json":
+        if path.parent.name in ("radios", "scenarios") or path.name == "suite.json":
             continue
         validator.validate(json.loads(path.read_text()))
         checked += 1

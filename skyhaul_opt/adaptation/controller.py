@@ -1,0 +1,264 @@
+"""The controller: from what the loop observes to what it does (a pure function of the state).
+
+SkyHaul's "Performance Monitoring and Adaptation": the loop triggers a configuration update
+when (a) a session's satisfaction falls below ``Th_a``, (b) a UAV needs energy, or (c) an
+application is re-tasked; a lost relay triggers one too. It first tries a yaw-only repair
+(Solve_Orient on the UAVs that carry the affected sessions, no UAV moves) and adopts it when
+the verifier gives at least ``repair_lambda``; otherwise it re-plans in full with the chosen
+method and plans the migration (M2BM with altitude layers, safety-checked).
+
+:func:`decide` takes the loop's state and one observation and returns a :class:`Decision`
+with the next state; it reads no clock and writes nothing, so the replay drives it on the
+scenario's clock and live telemetry could drive it the same way.
+
+References
+----------
+R. K. Sheshadri et al., "SkyHaul", sections "SkyHaul Overview" (the operating control loop)
+and "Performance Monitoring and Adaptation".
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from skyhaul_opt.adaptation.params import ControllerParams
+from skyhaul_opt.configuration.model import Configuration
+from skyhaul_opt.heuristics.orient_all import orient_configuration
+from skyhaul_opt.instance.model import GS_ID, Instance
+from skyhaul_opt.methods import METHODS
+from skyhaul_opt.migration.plan import MigrationPlan, UnsafePlanError, plan_migration
+from skyhaul_opt.solving import solve
+from skyhaul_opt.verifier import VerificationReport, verify
+
+LAMBDA_SLACK = 1e-9  # a re-plan must beat the active lambda by more than this to be adopted
+# after a re-plan found nothing better, trigger (a) waits until the worst session is this much
+# worse (or recovers above Th_a): the same world gives the same answer, and re-planning it every
+# debounce period would only fill the event log
+RETRY_DROP = 0.02
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What the loop sees at ``t_s``.
+
+    The active configuration (applications where they are), the instance of the moment, and
+    the verifier's report of the one on the other.
+    """
+
+    t_s: float
+    instance: Instance
+    configuration: Configuration
+    report: VerificationReport
+
+
+@dataclass(frozen=True)
+class LoopState:
+    """What the controller remembers between observations.
+
+    Attributes
+    ----------
+    below_since
+        When the worst session's satisfaction fell below ``Th_a`` (``None``: it is not).
+    immediate
+        Triggers that act at once, without debounce: re-tasking and lost relays.
+    kept_at
+        The worst satisfaction when a re-plan last found nothing better (``None``: since then
+        it recovered above ``Th_a``, or no re-plan failed).
+    """
+
+    below_since: float | None = None
+    immediate: tuple[str, ...] = ()
+    kept_at: float | None = None
+
+
+@dataclass(frozen=True)
+class Decision:
+    """What the controller does after one observation.
+
+    Attributes
+    ----------
+    action
+        ``"none"``, ``"wait"`` (under ``Th_a``, debouncing), ``"yaw repair"``, ``"re-plan"``
+        or ``"keep"`` (a re-plan found nothing better than the active configuration).
+    trigger
+        Why it acted (``None`` when it did not).
+    state
+        The state for the next observation.
+    configuration, report
+        The configuration to adopt and the verifier's report of it now (``None`` unless the
+        action is a repair or a re-plan).
+    plan
+        The migration to it (a re-plan whose UAVs move; ``None`` for a yaw repair).
+    note
+        One line for the event log.
+    """
+
+    action: str
+    trigger: str | None
+    state: LoopState
+    configuration: Configuration | None = None
+    report: VerificationReport | None = None
+    plan: MigrationPlan | None = None
+    note: str = ""
+
+
+def worst_satisfaction(report: VerificationReport) -> float:
+    """The lowest session satisfaction (max-min fair throughput over demand)."""
+    return min((s.satisfaction for s in report.sessions), default=1.0)
+
+
+def affected_sessions(report: VerificationReport, threshold: float) -> list[str]:
+    """Sessions whose satisfaction is below ``threshold``."""
+    return [s.id for s in report.sessions if s.satisfaction < threshold - 1e-12]
+
+
+def _carriers(configuration: Configuration, sessions: list[str]) -> set[str]:
+    """Every UAV on a path of one of ``sessions``."""
+    return {
+        node
+        for sid in sessions
+        for share in configuration.routes.get(sid, ())
+        for node in share.path
+    }
+
+
+def yaw_repair(
+    observation: Observation, sessions: list[str]
+) -> tuple[Configuration, VerificationReport] | None:
+    """Solve_Orient on the UAVs that carry ``sessions``; the others keep their yaws.
+
+    Returns
+    -------
+    tuple or None
+        The repaired configuration and its report, or ``None`` when the routes need a UAV that
+        is gone (a lost relay: only a re-plan helps).
+    """
+    configuration, instance = observation.configuration, observation.instance
+    present = {GS_ID, *(r.id for r in configuration.relays), *instance.application_index}
+    if not _carriers(configuration, list(configuration.routes)) <= present:
+        return None
+    oriented = orient_configuration(instance, list(configuration.relays), configuration.routes)
+    carriers = _carriers(configuration, sessions)
+    old = {p.id: p.yaw for p in (configuration.ground_station, *configuration.relays)}
+    old.update({p.id: p.yaw for p in configuration.applications})
+
+    def kept(pose):
+        return pose if pose.id in carriers else dataclasses.replace(pose, yaw=old[pose.id])
+
+    repaired = Configuration(
+        kept(oriented.ground_station),
+        tuple(kept(r) for r in oriented.relays),
+        tuple(kept(a) for a in oriented.applications),
+        oriented.routes,
+    )
+    return repaired, verify(instance, repaired, target=0.0)
+
+
+def replan_target(method: str, params: ControllerParams) -> float | None:
+    """The target of a re-plan: ``replan_target``, or the method's own for fixed-budget ones.
+
+    MinDrone places no relay and maximizes ``lambda``: it has no target to meet.
+    """
+    return None if METHODS[method].measures_lambda else params.replan_target
+
+
+def full_replan(
+    observation: Observation, params: ControllerParams
+) -> tuple[Configuration, VerificationReport, MigrationPlan] | None:
+    """A new configuration from the chosen method, and the migration to it.
+
+    Returns
+    -------
+    tuple or None
+        The configuration (verified by :func:`skyhaul_opt.solve`), its report and the
+        safety-checked migration plan; ``None`` when the method returns no configuration.
+
+    Raises
+    ------
+    UnsafePlanError
+        When no safe migration starts from where the UAVs are (e.g. an application has flown
+        within the safety distance of a relay).
+    """
+    result = solve(observation.instance, params.method, replan_target(params.method, params))
+    if result.configuration is None or result.report is None:
+        return None
+    plan = plan_migration(observation.instance, observation.configuration, result.configuration)
+    return result.configuration, result.report, plan
+
+
+def _trigger(state: LoopState, observation: Observation, params: ControllerParams):
+    """The trigger that fires now (or ``None``), and the state without it."""
+    worst = worst_satisfaction(observation.report)
+    below_since, kept_at = state.below_since, state.kept_at
+    if worst < params.th_a - 1e-12:
+        below_since = observation.t_s if below_since is None else below_since
+    else:
+        below_since = kept_at = None
+    waiting = LoopState(below_since, (), kept_at)
+    if state.immediate:
+        return "; ".join(state.immediate), waiting
+    debounced = (
+        below_since is not None and observation.t_s - below_since >= params.debounce_s - 1e-9
+    )
+    if debounced and (kept_at is None or worst < kept_at - RETRY_DROP):
+        return f"satisfaction {worst:.3f} < Th_a {params.th_a:g}", waiting
+    return None, waiting
+
+
+def _repair(trigger, state, current, configuration, report) -> Decision:
+    note = f"yaw-only repair: lambda {current:.3f} -> {report.lam:.3f}, no UAV moves"
+    return Decision("yaw repair", trigger, state, configuration, report, None, note)
+
+
+def decide(state: LoopState, observation: Observation, params: ControllerParams) -> Decision:
+    """The controller's response to one observation (see the module docstring).
+
+    Parameters
+    ----------
+    state
+        What the controller remembers (debounce clock, pending immediate triggers).
+    observation
+        The network now.
+    params
+        ``Th_a``, the debounce, the re-plan method and target, the repair's acceptance level.
+
+    Returns
+    -------
+    Decision
+        The action, the configuration to adopt (with its report and migration) and the next
+        state.
+    """
+    trigger, waiting = _trigger(state, observation, params)
+    if trigger is None:
+        action = "wait" if waiting.below_since is not None else "none"
+        return Decision(action, None, waiting)
+    cleared = LoopState()
+    current = observation.report.lam
+    repaired = None
+    if not state.immediate:  # trigger (a): a yaw-only repair first
+        sessions = affected_sessions(observation.report, params.th_a)
+        repaired = yaw_repair(observation, sessions)
+        if repaired is not None and repaired[1].lam >= params.repair_lambda - 1e-12:
+            return _repair(trigger, cleared, current, *repaired)
+    try:
+        replanned = full_replan(observation, params)
+    except UnsafePlanError as error:
+        # the loop does not steer relays out of an application's way yet: it says so and
+        # keeps the configuration (see docs/adaptation.md)
+        kept = LoopState(waiting.below_since, (), worst_satisfaction(observation.report))
+        return Decision("keep", trigger, kept, note=f"no safe migration: {error}")
+    lost = any(not s.valid for s in observation.report.sessions)
+    if replanned is None or (replanned[1].lam <= current + LAMBDA_SLACK and not lost):
+        if repaired is not None and repaired[1].lam > current + LAMBDA_SLACK:
+            return _repair(trigger, cleared, current, *repaired)  # better than nothing
+        found = "no configuration" if replanned is None else f"lambda {replanned[1].lam:.3f}"
+        note = f"{params.method} finds {found}, not above {current:.3f}"
+        kept = LoopState(waiting.below_since, (), worst_satisfaction(observation.report))
+        return Decision("keep", trigger, kept, note=note)
+    configuration, report, plan = replanned
+    note = (
+        f"{params.method}: lambda {current:.3f} -> {report.lam:.3f} with"
+        f" {len(configuration.relays)} relays; migration {plan.makespan:.0f} s"
+    )
+    return Decision("re-plan", trigger, cleared, configuration, report, plan, note)

@@ -1,0 +1,259 @@
+"""The replay: a discrete-event simulation of the adaptation loop on a scenario's clock.
+
+The clock visits every monitoring tick (``period_s`` apart), every scenario event (demand
+change, re-tasking, relay failure) and the end of every migration and re-association. At each
+time the applications are where their tracks put them; the active configuration is evaluated
+by the verifier; sessions inside an outage (:mod:`.outage`) carry nothing; the controller
+(:func:`.controller.decide`) acts when no migration is under way.
+
+At the start the method's configuration for the instance is in place (the paper's experiments
+begin with the backhaul deployed). Every configuration the replay adopts has passed the
+verifier (through :func:`skyhaul_opt.solve` or :func:`skyhaul_opt.verify`), and every
+migration passed the safety check of :func:`skyhaul_opt.plan_migration`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import heapq
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from skyhaul_opt.adaptation.controller import (
+    Decision,
+    LoopState,
+    Observation,
+    decide,
+    replan_target,
+)
+from skyhaul_opt.adaptation.model import Scenario
+from skyhaul_opt.adaptation.outage import migration_outage, yaw_outage
+from skyhaul_opt.adaptation.world import instance_at, with_applications_at, without_relay
+from skyhaul_opt.configuration.model import Configuration, Solution
+from skyhaul_opt.errors import InputError, NoSolutionError
+from skyhaul_opt.migration.plan import MigrationPlan
+from skyhaul_opt.solving import solve
+from skyhaul_opt.verifier import VerificationReport, verify
+
+Progress = Callable[[float], None]
+
+
+@dataclass(frozen=True)
+class Sample:
+    """One row of the timeline: the network at ``t_s`` for one method."""
+
+    t_s: float
+    throughput: dict[str, float]  # delivered Mbps per session
+    demand: dict[str, float]
+    relays_aloft: int
+    configuration: int
+    event: str = ""
+
+    @property
+    def aggregate(self) -> float:
+        """Delivered Mbps over all sessions."""
+        return sum(self.throughput.values())
+
+    @property
+    def lam(self) -> float:
+        """The lowest delivered satisfaction (delivered over demand, at most 1)."""
+        shares = [min(1.0, self.throughput[s] / d) for s, d in self.demand.items() if d > 0]
+        return min(shares, default=1.0)
+
+
+@dataclass(frozen=True)
+class Event:
+    """A trigger and the response: what the events file records."""
+
+    t_s: float
+    trigger: str
+    action: str
+    note: str
+    configuration: int
+    relays_before: int
+    relays_after: int
+    makespan_s: float | None = None
+    min_separation_m: float | None = None
+    layers: tuple[int, ...] = ()
+
+
+@dataclass
+class Replay:
+    """The replay of one scenario with one method."""
+
+    scenario: str
+    method: str
+    samples: list[Sample] = field(default_factory=list)
+    events: list[Event] = field(default_factory=list)
+    solutions: list[Solution] = field(default_factory=list)  # every configuration adopted
+    plans: list[tuple[int, MigrationPlan]] = field(default_factory=list)  # (target config, plan)
+
+    @property
+    def configurations(self) -> list[Configuration]:
+        """Every configuration adopted, the first the one in place at the start."""
+        return [s.configuration for s in self.solutions]
+
+
+@dataclass
+class _Change:
+    """A migration or yaw change under way: the old configuration carries the others."""
+
+    new: Configuration
+    new_id: int
+    ends_s: float  # the last phase ends (the new configuration is in place)
+    quiet_until_s: float  # the affected sessions' links are back
+    affected: set[str]
+    relays_aloft: int
+
+
+def _initial(scenario: Scenario, method: str) -> Solution:
+    instance = instance_at(scenario, 0.0)
+    result = solve(instance, method, replan_target(method, scenario.controller))
+    if result.solution is None:
+        raise NoSolutionError(f"{scenario.source}: {method} finds no configuration at t = 0 s")
+    return result.solution
+
+
+def _times(scenario: Scenario) -> list[float]:
+    period = scenario.controller.period_s
+    ticks = int(scenario.duration_s // period)
+    times = {k * period for k in range(ticks + 1)} | {scenario.duration_s}
+    times |= {e.t_s for e in scenario.demands} | {e.t_s for e in scenario.retasks}
+    times |= {e.t_s for e in scenario.failures}
+    return sorted(times)
+
+
+def replay(scenario: Scenario, method: str, progress: Progress | None = None) -> Replay:
+    """Run the adaptation loop over ``scenario`` with ``method`` for every re-plan.
+
+    Parameters
+    ----------
+    scenario
+        The scenario (its controller parameters included).
+    method
+        The method of the initial configuration and of every full re-plan (the scenario's
+        ``controller.method`` is the default the command line passes).
+    progress
+        Called with the simulated time after each step.
+
+    Returns
+    -------
+    Replay
+        The timeline, the events, every configuration adopted and every migration plan.
+
+    Raises
+    ------
+    InputError
+        For a scenario with battery facts (battery relief is not modelled yet).
+    """
+    if scenario.battery is not None:
+        raise InputError(scenario.source, "battery", "battery relief is not modelled yet")
+    params = dataclasses.replace(scenario.controller, method=method)
+    run = Replay(scenario.name, method)
+    run.solutions.append(_initial(scenario, method))
+    active = run.solutions[0].configuration
+    active_id = 0
+    fleet = scenario.instance.max_relays
+    state, change = LoopState(), None
+    queue = [(t, k) for k, t in enumerate(_times(scenario))]
+    heapq.heapify(queue)
+    seen: set[float] = set()
+    while queue:
+        t, _ = heapq.heappop(queue)
+        if t in seen or t > scenario.duration_s:
+            continue
+        seen.add(t)
+        notes = []
+        for failure in (f for f in scenario.failures if f.t_s == t):
+            if any(r.id == failure.uav for r in active.relays):
+                active = without_relay(active, failure.uav)
+                fleet = None if fleet is None else max(0, fleet - 1)
+                state = LoopState(state.below_since, (*state.immediate, f"{failure.uav} lost"))
+                notes.append(f"{failure.uav} lost")
+        for retask in (r for r in scenario.retasks if r.t_s == t):
+            state = LoopState(state.below_since, (*state.immediate, f"{retask.app} re-tasked"))
+            notes.append(f"{retask.app} re-tasked")
+        instance = instance_at(scenario, t, fleet)
+        if change is not None and t >= change.ends_s - 1e-9:
+            active, active_id = change.new, change.new_id
+        current = with_applications_at(active, instance)
+        report = verify(instance, current, target=0.0)
+        affected: set[str] = set()
+        if change is not None:
+            affected = change.affected if t < change.quiet_until_s - 1e-9 else set()
+            if t >= change.quiet_until_s - 1e-9:
+                change = None
+        if change is None:
+            decision = decide(state, Observation(t, instance, current, report), params)
+            state = decision.state
+            if decision.configuration is not None:
+                change, event = _adopt(run, decision, current, instance, t, params.reassociation_s)
+                affected = change.affected
+                for moment in (change.ends_s, change.quiet_until_s):
+                    if moment <= scenario.duration_s:
+                        heapq.heappush(queue, (moment, len(seen) + len(queue)))
+                notes.append(f"{event.action}: {event.note}")
+            elif decision.action == "keep":
+                notes.append(f"{decision.trigger}: {decision.note}")
+                run.events.append(_event(decision, t, active_id, current))
+        aloft = change.relays_aloft if change is not None else len(active.relays)
+        run.samples.append(_sample(t, report, affected, aloft, active_id, "; ".join(notes)))
+        if progress is not None:
+            progress(t)
+    return run
+
+
+def _sample(t, report: VerificationReport, affected, aloft, active: int, event: str) -> Sample:
+    throughput = {s.id: (0.0 if s.id in affected else s.throughput) for s in report.sessions}
+    demand = {s.id: s.demand for s in report.sessions}
+    return Sample(t, throughput, demand, aloft, active, event)
+
+
+def _event(decision: Decision, t: float, configuration: int, current: Configuration) -> Event:
+    return Event(
+        t,
+        decision.trigger or "",
+        decision.action,
+        decision.note,
+        configuration,
+        len(current.relays),
+        len(current.relays),
+    )
+
+
+def _adopt(run: Replay, decision: Decision, current, instance, t: float, reassociation: float):
+    """Start the change a decision asks for; record its configuration, plan and event."""
+    new, report = decision.configuration, decision.report
+    assert new is not None and report is not None  # the caller checked
+    record = {"time_s": t, "action": decision.action, "trigger": decision.trigger}
+    label = run.method if decision.plan is not None else "yaw repair"
+    run.solutions.append(Solution(instance.name, new, label, 0.0, record, report.metrics()))
+    new_id = len(run.solutions) - 1
+    plan = decision.plan
+    if plan is None:  # a yaw-only repair: nothing moves, the turned links re-associate
+        affected = yaw_outage(current, new)
+        ends, aloft = t, len(new.relays)
+        makespan = separation = None
+        layers: tuple[int, ...] = ()
+    else:
+        affected = migration_outage(current, new, plan)
+        ends = t + plan.makespan
+        aloft = len(plan.moves.relay_moves)
+        makespan, separation = plan.makespan, plan.safety.min_separation
+        layers = tuple(plan.layers_used)
+        run.plans.append((new_id, plan))
+    event = Event(
+        t,
+        decision.trigger or "",
+        decision.action,
+        decision.note,
+        new_id,
+        len(current.relays),
+        len(new.relays),
+        makespan,
+        separation,
+        layers,
+    )
+    run.events.append(event)
+    change = _Change(new, new_id, ends, ends + reassociation, affected, aloft)
+    return change, event

@@ -1,0 +1,56 @@
+"""The world at a time: the instance with the applications where their tracks put them.
+
+The controller sees the network as the GS would measure it: the active configuration, its
+application UAVs moved to their current positions (their yaws as the configuration left them),
+evaluated by the verifier on the instance of the moment (positions and demands at ``t``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from skyhaul_opt.adaptation.model import Scenario
+from skyhaul_opt.configuration.model import Configuration, NodePose
+from skyhaul_opt.instance.model import Instance
+
+
+def instance_at(scenario: Scenario, t_s: float, max_relays: int | None = None) -> Instance:
+    """The base instance with every application at its position and demand at ``t_s``.
+
+    Parameters
+    ----------
+    scenario
+        The scenario.
+    t_s
+        Seconds from the start.
+    max_relays
+        The fleet limit now (relays lost reduce it); ``None``: the instance's.
+    """
+    applications = []
+    for app in scenario.instance.applications:
+        track = scenario.tracks.get(app.id)
+        x, y = track.position(t_s) if track is not None else (app.x, app.y)
+        demand = scenario.demand(app.id, t_s)
+        applications.append(dataclasses.replace(app, x=x, y=y, demand=demand))
+    fleet = scenario.instance.max_relays if max_relays is None else max_relays
+    return dataclasses.replace(
+        scenario.instance,
+        name=f"{scenario.instance.name}@{t_s:g}s",
+        applications=tuple(applications),
+        max_relays=fleet,
+    )
+
+
+def with_applications_at(configuration: Configuration, instance: Instance) -> Configuration:
+    """``configuration`` with its application UAVs at ``instance``'s positions, yaws kept."""
+    index = instance.application_index
+    moved = tuple(
+        NodePose(a.id, index[a.id].x, index[a.id].y, a.yaw) for a in configuration.applications
+    )
+    return dataclasses.replace(configuration, applications=moved)
+
+
+def without_relay(configuration: Configuration, relay: str) -> Configuration:
+    """``configuration`` after relay ``relay`` is lost: routes through it stay, and break."""
+    kept = tuple(r for r in configuration.relays if r.id != relay)
+    return dataclasses.replace(configuration, relays=kept)
