@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 from skyhaul_opt.adaptation.params import ControllerParams
 from skyhaul_opt.configuration.model import Configuration
+from skyhaul_opt.errors import InputError, SkyhaulError
 from skyhaul_opt.heuristics.orient_all import orient_configuration
 from skyhaul_opt.instance.model import GS_ID, Instance
 from skyhaul_opt.methods import METHODS
@@ -36,6 +37,7 @@ LAMBDA_SLACK = 1e-9  # a re-plan must beat the active lambda by more than this t
 # worse (or recovers above Th_a): the same world gives the same answer, and re-planning it every
 # debounce period would only fill the event log
 RETRY_DROP = 0.02
+RETRY_S = 60.0  # ... or until this long has passed (a lost path is never left for good)
 
 
 @dataclass(frozen=True)
@@ -62,14 +64,15 @@ class LoopState:
         When the worst session's satisfaction fell below ``Th_a`` (``None``: it is not).
     immediate
         Triggers that act at once, without debounce: re-tasking and lost relays.
-    kept_at
-        The worst satisfaction when a re-plan last found nothing better (``None``: since then
-        it recovered above ``Th_a``, or no re-plan failed).
+    kept_at, kept_s
+        The worst satisfaction and the time when an attempt last changed nothing (``None``:
+        since then it recovered above ``Th_a``, or no attempt failed).
     """
 
     below_since: float | None = None
     immediate: tuple[str, ...] = ()
     kept_at: float | None = None
+    kept_s: float | None = None
 
 
 @dataclass(frozen=True)
@@ -165,43 +168,53 @@ def replan_target(method: str, params: ControllerParams) -> float | None:
 
 def full_replan(
     observation: Observation, params: ControllerParams
-) -> tuple[Configuration, VerificationReport, MigrationPlan] | None:
+) -> tuple[Configuration, VerificationReport, MigrationPlan] | str:
     """A new configuration from the chosen method, and the migration to it.
 
     Returns
     -------
-    tuple or None
-        The configuration (verified by :func:`skyhaul_opt.solve`), its report and the
-        safety-checked migration plan; ``None`` when the method returns no configuration.
-
-    Raises
-    ------
-    UnsafePlanError
-        When no safe migration starts from where the UAVs are (e.g. an application has flown
-        within the safety distance of a relay).
+    tuple or str
+        The configuration (verified by :func:`skyhaul_opt.solve`, and checked again at the
+        instance of the moment for its placements), its report and the safety-checked
+        migration plan; otherwise one line saying why there is none: the method found no
+        configuration, or refused the instance of the moment, or no safe migration starts
+        from where the UAVs are (e.g. an application has flown within the safety distance of
+        a relay: the loop does not steer relays out of its way yet).
     """
-    result = solve(observation.instance, params.method, replan_target(params.method, params))
-    if result.configuration is None or result.report is None:
-        return None
-    plan = plan_migration(observation.instance, observation.configuration, result.configuration)
-    return result.configuration, result.report, plan
+    try:
+        result = solve(observation.instance, params.method, replan_target(params.method, params))
+    except SkyhaulError as error:
+        return f"{params.method} refused the instance now: {error}"
+    if result.configuration is None:
+        return f"{params.method} finds no configuration"
+    report = verify(observation.instance, result.configuration, target=0.0)
+    if not report.feasible:
+        return f"{params.method}'s configuration is not placeable now: {report.reasons[0]}"
+    try:
+        plan = plan_migration(observation.instance, observation.configuration, result.configuration)
+    except (UnsafePlanError, InputError) as error:
+        return f"no safe migration: {error}"
+    return result.configuration, report, plan
 
 
 def _trigger(state: LoopState, observation: Observation, params: ControllerParams):
     """The trigger that fires now (or ``None``), and the state without it."""
     worst = worst_satisfaction(observation.report)
-    below_since, kept_at = state.below_since, state.kept_at
+    below_since, kept_at, kept_s = state.below_since, state.kept_at, state.kept_s
     if worst < params.th_a - 1e-12:
         below_since = observation.t_s if below_since is None else below_since
     else:
-        below_since = kept_at = None
-    waiting = LoopState(below_since, (), kept_at)
-    if state.immediate:
+        below_since = kept_at = kept_s = None
+    waiting = LoopState(below_since, state.immediate, kept_at, kept_s)
+    # after an attempt that changed nothing, wait until the worst session is clearly worse
+    # or RETRY_S has passed: the same world gives the same answer
+    retry = kept_s is None or observation.t_s - kept_s >= RETRY_S - 1e-9
+    if state.immediate and retry:
         return "; ".join(state.immediate), waiting
     debounced = (
         below_since is not None and observation.t_s - below_since >= params.debounce_s - 1e-9
     )
-    if debounced and (kept_at is None or worst < kept_at - RETRY_DROP):
+    if debounced and (retry or kept_at is None or worst < kept_at - RETRY_DROP):
         return f"satisfaction {worst:.3f} < Th_a {params.th_a:g}", waiting
     return None, waiting
 
@@ -211,13 +224,22 @@ def _repair(trigger, state, current, configuration, report) -> Decision:
     return Decision("yaw repair", trigger, state, configuration, report, None, note)
 
 
+def _served(report: VerificationReport) -> int:
+    return sum(s.valid and s.throughput > 0 for s in report.sessions)
+
+
 def decide(state: LoopState, observation: Observation, params: ControllerParams) -> Decision:
     """The controller's response to one observation (see the module docstring).
+
+    A configuration is adopted only when the verifier accepts its placements at the instance
+    of the moment (target 0) and it beats the active one: a higher ``lambda``, or more
+    sessions served when a session has lost its path.
 
     Parameters
     ----------
     state
-        What the controller remembers (debounce clock, pending immediate triggers).
+        What the controller remembers (debounce clock, pending immediate triggers, the last
+        attempt that changed nothing).
     observation
         The network now.
     params
@@ -239,26 +261,27 @@ def decide(state: LoopState, observation: Observation, params: ControllerParams)
     if not state.immediate:  # trigger (a): a yaw-only repair first
         sessions = affected_sessions(observation.report, params.th_a)
         repaired = yaw_repair(observation, sessions)
+        if repaired is not None and not repaired[1].feasible:
+            repaired = None  # e.g. an application has flown too close to a relay
         if repaired is not None and repaired[1].lam >= params.repair_lambda - 1e-12:
             return _repair(trigger, cleared, current, *repaired)
-    try:
-        replanned = full_replan(observation, params)
-    except UnsafePlanError as error:
-        # the loop does not steer relays out of an application's way yet: it says so and
-        # keeps the configuration (see docs/adaptation.md)
-        kept = LoopState(waiting.below_since, (), worst_satisfaction(observation.report))
-        return Decision("keep", trigger, kept, note=f"no safe migration: {error}")
-    lost = any(not s.valid for s in observation.report.sessions)
-    if replanned is None or (replanned[1].lam <= current + LAMBDA_SLACK and not lost):
-        if repaired is not None and repaired[1].lam > current + LAMBDA_SLACK:
-            return _repair(trigger, cleared, current, *repaired)  # better than nothing
-        found = "no configuration" if replanned is None else f"lambda {replanned[1].lam:.3f}"
-        note = f"{params.method} finds {found}, not above {current:.3f}"
-        kept = LoopState(waiting.below_since, (), worst_satisfaction(observation.report))
-        return Decision("keep", trigger, kept, note=note)
-    configuration, report, plan = replanned
-    note = (
-        f"{params.method}: lambda {current:.3f} -> {report.lam:.3f} with"
-        f" {len(configuration.relays)} relays; migration {plan.makespan:.0f} s"
-    )
-    return Decision("re-plan", trigger, cleared, configuration, report, plan, note)
+    replanned = full_replan(observation, params)
+    if isinstance(replanned, tuple):
+        configuration, report, plan = replanned
+        lost = any(not s.valid for s in observation.report.sessions)
+        better = report.lam > current + LAMBDA_SLACK
+        if better or (lost and _served(report) > _served(observation.report)):
+            note = (
+                f"{params.method}: lambda {current:.3f} -> {report.lam:.3f} with"
+                f" {len(configuration.relays)} relays; migration {plan.makespan:.0f} s"
+            )
+            return Decision("re-plan", trigger, cleared, configuration, report, plan, note)
+        why = f"{params.method} finds lambda {report.lam:.3f}, not above {current:.3f}"
+        pending: tuple[str, ...] = ()
+    else:
+        why, pending = replanned, state.immediate  # nothing to compare: try again later
+    if repaired is not None and repaired[1].lam > current + LAMBDA_SLACK:
+        return _repair(trigger, cleared, current, *repaired)  # better than nothing
+    worst = worst_satisfaction(observation.report)
+    kept = LoopState(waiting.below_since, pending, worst, observation.t_s)
+    return Decision("keep", trigger, kept, note=why)

@@ -9,8 +9,6 @@ before anything is written.
 from __future__ import annotations
 
 import json
-import os
-from pathlib import Path
 
 from skyhaul_opt.adaptation.model import Scenario
 from skyhaul_opt.adaptation.replay import Replay
@@ -18,7 +16,7 @@ from skyhaul_opt.adaptation.world import instance_at
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import dumps_json
 from skyhaul_opt.migration.plan_file import plan_document, plan_from_document
-from skyhaul_opt.missions import MissionOptions, export_missions, write_export
+from skyhaul_opt.missions import MissionOptions, export_missions
 from skyhaul_opt.missions.export import Export
 
 
@@ -45,11 +43,3 @@ def replay_exports(scenario: Scenario, replays: list[Replay]) -> dict[str, Expor
             instance = instance_at(scenario, started[k])
             exports[name] = export_missions(instance, plan_file, "plan", MissionOptions())
     return exports
-
-
-def write_exports(exports: dict[str, Export], directory: str | os.PathLike[str]) -> list[Path]:
-    """Write each export into ``directory/missions/NAME/``; return the paths."""
-    written = []
-    for name, export in exports.items():
-        written += write_export(export, Path(directory) / "missions" / name)
-    return written

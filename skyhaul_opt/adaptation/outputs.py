@@ -25,6 +25,8 @@ from skyhaul_opt.configuration.files import solution_document
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import dumps_json
 from skyhaul_opt.migration.plan_file import plan_document
+from skyhaul_opt.missions.export import Export
+from skyhaul_opt.missions.write import check_export_targets, write_export
 from skyhaul_opt.plotting.save import render_figure
 from skyhaul_opt.safe_output import atomic_write_text, atomic_write_with, check_output_target
 
@@ -41,11 +43,16 @@ def timeline_text(replays: Sequence[Replay]) -> str:
     for run in replays:
         for sample in run.samples:
             writer.writerow(
-                [run.method, f"{sample.t_s:g}", f"{sample.aggregate:.3f}"]
+                [run.method, _time(sample.t_s), f"{sample.aggregate:.3f}"]
                 + [f"{sample.throughput[s]:.3f}" for s in sessions]
                 + [f"{sample.lam:.6f}", sample.relays_aloft, sample.configuration, sample.event]
             )
     return buffer.getvalue()
+
+
+def _time(t_s: float) -> str:
+    """A time to the microsecond, without trailing zeros (``:g`` would merge close times)."""
+    return f"{t_s:.6f}".rstrip("0").rstrip(".")
 
 
 def events_document(replays: Sequence[Replay]) -> dict:
@@ -115,20 +122,67 @@ def _files(replays: Sequence[Replay]) -> dict[str, str]:
     return files
 
 
-def write_replay(replays: Sequence[Replay], directory: str | os.PathLike[str]) -> list[Path]:
-    """Write every file of the replays into ``directory``; return the paths.
+def _check_target(out: Path, name: str) -> None:
+    """Refuse ``out/name`` when it, or a folder on the way, cannot be written as planned."""
+    path = out / name
+    for folder in [path.parent, *path.parent.parents]:
+        if folder.exists() and not folder.is_dir():
+            raise InputError("<argument>", "out", f"{folder} exists and is not a folder")
+        if folder == out.parent:
+            break
+    if path.parent.is_dir():
+        check_output_target(path, "out")
+
+
+FIXED = ("timeline.csv", "events.json", "timeline.png")
+
+
+def check_replay_folder(directory: str | os.PathLike[str]) -> Path:
+    """Refuse, before any work, an output folder the replay could not write into."""
+    out = Path(directory)
+    for name in FIXED:
+        _check_target(out, name)
+    return out
+
+
+def write_replay(
+    replays: Sequence[Replay],
+    directory: str | os.PathLike[str],
+    exports: dict[str, Export] | None = None,
+) -> list[Path]:
+    """Write every file of the replays (and their missions) into ``directory``.
+
+    Every target is checked before anything is written or created, so a refusal leaves the
+    folder as it was; then each file is written atomically.
+
+    Parameters
+    ----------
+    replays
+        One replay per method, of the same scenario.
+    directory
+        The output folder (created if missing).
+    exports
+        Mission files by folder name (``missions/NAME/``), from
+        :func:`skyhaul_opt.adaptation.mission_export.replay_exports`.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
 
     Raises
     ------
     InputError
-        When ``directory`` is not a folder or a target cannot be written (nothing is then
-        written).
+        When a target cannot be written (nothing is then written).
     """
     out = Path(directory)
     files = _files(replays)
-    for folder in sorted({(out / name).parent for name in files} | {out}):
-        if folder.exists() and not folder.is_dir():
-            raise InputError("<argument>", "out", f"{folder} exists and is not a folder")
+    exports = exports or {}
+    for name in [*files, "timeline.png"]:
+        _check_target(out, name)
+    for name, export in exports.items():
+        _check_target(out, f"missions/{name}/missions.json")
+        check_export_targets(export, out / "missions" / name)
     for folder in sorted({(out / name).parent for name in files} | {out}):
         try:
             folder.mkdir(parents=True, exist_ok=True)
@@ -136,9 +190,6 @@ def write_replay(replays: Sequence[Replay], directory: str | os.PathLike[str]) -
             raise InputError(
                 "<argument>", "out", f"cannot create {folder}: {exc.strerror}"
             ) from None
-    # every target is checked before anything is written: a refusal leaves the folder as it was
-    for name in [*files, "timeline.png"]:
-        check_output_target(out / name, "out")
     written = []
     for name, text in files.items():
         atomic_write_text(out / name, text, option="out")
@@ -150,4 +201,6 @@ def write_replay(replays: Sequence[Replay], directory: str | os.PathLike[str]) -
         option="out",
     )
     written.append(out / "timeline.png")
+    for name, export in exports.items():
+        written += write_export(export, out / "missions" / name)
     return written

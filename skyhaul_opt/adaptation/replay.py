@@ -104,6 +104,8 @@ class _Change:
     quiet_until_s: float  # the affected sessions' links are back
     affected: set[str]
     relays_aloft: int
+    renamed: dict[str, str | None]  # old relay ids -> their new ids (None: flying home)
+    switched: bool = False  # the new configuration is in place
 
 
 def _initial(scenario: Scenario, method: str) -> Solution:
@@ -164,18 +166,29 @@ def replay(scenario: Scenario, method: str, progress: Progress | None = None) ->
             continue
         seen.add(t)
         notes = []
+        if change is not None and not change.switched and t >= change.ends_s - 1e-9:
+            # the migration's last phase is over: the new configuration is in place
+            active, active_id, change.switched = change.new, change.new_id, True
         for failure in (f for f in scenario.failures if f.t_s == t):
-            if any(r.id == failure.uav for r in active.relays):
-                active = without_relay(active, failure.uav)
-                fleet = None if fleet is None else max(0, fleet - 1)
-                state = LoopState(state.below_since, (*state.immediate, f"{failure.uav} lost"))
-                notes.append(f"{failure.uav} lost")
+            if not any(r.id == failure.uav for r in active.relays):
+                notes.append(f"{failure.uav} lost, but no such relay is aloft")
+                continue
+            active = without_relay(active, failure.uav)
+            if change is not None and not change.switched:
+                arriving = change.renamed.get(failure.uav)  # None: it was flying home
+                if arriving is not None:
+                    change.new = without_relay(change.new, arriving)  # it will not arrive
+            fleet = None if fleet is None else max(0, fleet - 1)
+            state = dataclasses.replace(
+                state, immediate=(*state.immediate, f"{failure.uav} lost"), kept_s=None
+            )
+            notes.append(f"{failure.uav} lost")
         for retask in (r for r in scenario.retasks if r.t_s == t):
-            state = LoopState(state.below_since, (*state.immediate, f"{retask.app} re-tasked"))
+            state = dataclasses.replace(
+                state, immediate=(*state.immediate, f"{retask.app} re-tasked"), kept_s=None
+            )
             notes.append(f"{retask.app} re-tasked")
         instance = instance_at(scenario, t, fleet)
-        if change is not None and t >= change.ends_s - 1e-9:
-            active, active_id = change.new, change.new_id
         current = with_applications_at(active, instance)
         report = verify(instance, current, target=0.0)
         affected: set[str] = set()
@@ -189,14 +202,18 @@ def replay(scenario: Scenario, method: str, progress: Progress | None = None) ->
             if decision.configuration is not None:
                 change, event = _adopt(run, decision, current, instance, t, params.reassociation_s)
                 affected = change.affected
+                if change.ends_s <= t:  # a yaw-only repair: in place at once
+                    active, active_id, change.switched = change.new, change.new_id, True
                 for moment in (change.ends_s, change.quiet_until_s):
-                    if moment <= scenario.duration_s:
+                    if t < moment <= scenario.duration_s:
                         heapq.heappush(queue, (moment, len(seen) + len(queue)))
                 notes.append(f"{event.action}: {event.note}")
             elif decision.action == "keep":
                 notes.append(f"{decision.trigger}: {decision.note}")
                 run.events.append(_event(decision, t, active_id, current))
-        aloft = change.relays_aloft if change is not None else len(active.relays)
+        aloft = len(active.relays)
+        if change is not None and not change.switched:
+            aloft = change.relays_aloft  # launched and returning relays are in the air too
         run.samples.append(_sample(t, report, affected, aloft, active_id, "; ".join(notes)))
         if progress is not None:
             progress(t)
@@ -255,5 +272,8 @@ def _adopt(run: Replay, decision: Decision, current, instance, t: float, reassoc
         layers,
     )
     run.events.append(event)
-    change = _Change(new, new_id, ends, ends + reassociation, affected, aloft)
+    renamed: dict[str, str | None] = {}
+    if plan is not None:
+        renamed = {m.from_id: m.to_id for m in plan.moves.relay_moves if m.from_id is not None}
+    change = _Change(new, new_id, ends, ends + reassociation, affected, aloft, renamed)
     return change, event

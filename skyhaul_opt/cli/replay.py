@@ -7,8 +7,8 @@ import sys
 
 from tqdm import tqdm
 
-from skyhaul_opt.adaptation.mission_export import check_exportable, replay_exports, write_exports
-from skyhaul_opt.adaptation.outputs import write_replay
+from skyhaul_opt.adaptation.mission_export import check_exportable, replay_exports
+from skyhaul_opt.adaptation.outputs import check_replay_folder, write_replay
 from skyhaul_opt.adaptation.params import ControllerParams
 from skyhaul_opt.adaptation.read import read_scenario
 from skyhaul_opt.adaptation.replay import Replay, replay
@@ -68,13 +68,13 @@ def _run(scenario, method: str, shown: bool) -> Replay:
 def run(args: argparse.Namespace) -> int:
     """Read, replay with every method, write, print one line per method."""
     scenario = read_scenario(args.scenario)
+    check_replay_folder(args.out)  # before any work: a refusal costs nothing
     if args.export_missions:
         check_exportable(scenario)
     methods = list(dict.fromkeys(args.method or [scenario.controller.method]))
     runs = [_run(scenario, m, not args.no_progress and sys.stderr.isatty()) for m in methods]
     exports = replay_exports(scenario, runs) if args.export_missions else {}
-    written = write_replay(runs, args.out)
-    written += write_exports(exports, args.out)
+    written = write_replay(runs, args.out, exports)
     for run_ in runs:
         acted = [e for e in run_.events if e.action in ("re-plan", "yaw repair")]
         last = run_.samples[-1]

@@ -27,6 +27,36 @@ def check_export_folder(directory: str | os.PathLike[str]) -> Path:
     return out
 
 
+def check_export_targets(export: Export, directory: str | os.PathLike[str]) -> Path:
+    """Refuse, without writing, what :func:`write_export` would refuse; return the folder.
+
+    A folder that does not exist yet is fine (it will be created); one that exists must hold
+    no mission files of another export, and every target in it must be writable.
+    """
+    out = check_export_folder(directory)
+    if not out.exists():
+        return out
+    stale = sorted(
+        p.name
+        for suffix in SUFFIX.values()
+        for p in out.glob(f"*{suffix}")
+        if p.name not in export.files
+    )
+    if stale:
+        raise InputError(
+            "<argument>",
+            "out",
+            f"{out} holds mission files of another export ({', '.join(stale[:3])}): use an"
+            " empty folder",
+        )
+    # every target is checked before anything is touched: a folder, FIFO or device among
+    # them stops the export with the previous files (and manifest) as they were
+    check_output_target(out / "missions.json", "out")
+    for name in export.files:
+        check_output_target(out / name, "out")
+    return out
+
+
 def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path]:
     """Write every mission file, then the manifest, each atomically; return the paths.
 
@@ -44,29 +74,13 @@ def write_export(export: Export, directory: str | os.PathLike[str]) -> list[Path
     >>> names[-1], len(names)
     ('missions.json', 5)
     """
-    out = check_export_folder(directory)
+    out = check_export_targets(export, directory)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise InputError("<argument>", "out", f"cannot create {out}: {exc.strerror}") from None
-    stale = sorted(
-        p.name
-        for suffix in SUFFIX.values()
-        for p in out.glob(f"*{suffix}")
-        if p.name not in export.files
-    )
-    if stale:
-        raise InputError(
-            "<argument>",
-            "out",
-            f"{out} holds mission files of another export ({', '.join(stale[:3])}): use an"
-            " empty folder",
-        )
-    # every target is checked before anything is touched: a folder, FIFO or device among
-    # them stops the export with the previous files (and manifest) as they were
+    check_export_targets(export, out)  # again: the folder may be new
     manifest = check_output_target(out / "missions.json", "out")
-    for name in export.files:
-        check_output_target(out / name, "out")
     if manifest is not None and manifest.exists():
         manifest.unlink()  # no manifest until every file is written (a symlink keeps its link)
     paths = []

@@ -55,14 +55,16 @@ def _adopted(run, scenario):
 def test_a_yaw_only_repair_is_used_when_it_suffices():
     """An application that moves around the GS at the same distance: the GS turns, no UAV moves.
 
-    The repair is adopted (no migration plan), and the session is served in full afterwards.
+    The repair is adopted without a migration plan (nothing flies), the routes stay, only yaws
+    change, and the session is served in full afterwards.
     """
     run = replay(read_scenario(_orbit()), "two-step")
     actions = [e.action for e in run.events]
     assert actions == ["yaw repair"], [(e.action, e.note) for e in run.events]
     assert run.plans == []  # nothing flew
     first, last = run.configurations
-    assert (first.relays, first.routes) == (last.relays, last.routes)
+    assert first.routes == last.routes
+    assert [(r.x, r.y) for r in first.relays] == [(r.x, r.y) for r in last.relays]
     assert first.ground_station.yaw != last.ground_station.yaw
     assert run.samples[-1].lam == pytest.approx(1.0)
 
@@ -75,9 +77,8 @@ def test_a_full_replan_and_migration_when_yaws_do_not_suffice():
     scenario = read_scenario(ROOT / "instances" / "scenarios" / "exp1.json")
     run = replay(scenario, "two-step")
     replans = [e for e in run.events if e.action == "re-plan"]
-    assert len(replans) == 1 and run.plans
-    assert all(plan.safety.safe for _, plan in run.plans)
-    assert replans[0].min_separation_m >= scenario.instance.flight.safety_distance
+    assert len(replans) == 1 and len(run.plans) == 1
+    assert replans[0].relays_after > replans[0].relays_before
     before = next(s for s in run.samples if s.t_s == 100)
     assert run.samples[-1].aggregate >= 0.95 * before.aggregate
 
@@ -133,8 +134,8 @@ def test_random_replays_are_verified_safe_monotone_and_deterministic(document):
     """Random scenarios replay verified, safe, monotone in time and deterministically.
 
     Time only moves forward, every adopted configuration passes the verifier at the time it is
-    adopted, every adopted migration passes the safety check, and the same scenario replays to
-    the same timeline and events.
+    adopted (the migrations' safety check runs inside plan_migration, which raises on a
+    violation), and the same scenario replays to the same timeline and events.
     """
     scenario = read_scenario(document)
     run = replay(scenario, "two-step")
@@ -143,6 +144,60 @@ def test_random_replays_are_verified_safe_monotone_and_deterministic(document):
     for t, configuration in _adopted(run, scenario):
         report = verify(instance_at(scenario, t), configuration, target=0.0)
         assert report.feasible, (t, report.reasons)
-    assert all(plan.safety.safe for _, plan in run.plans)
     again = replay(read_scenario(json.loads(json.dumps(document))), "two-step")
     assert again.samples == run.samples and again.events == run.events
+
+
+def test_adopted_configurations_pass_the_verifier_on_exp3():
+    """exp3: APP1 flies past the relay; nothing adopted puts a UAV too close to another."""
+    scenario = read_scenario(ROOT / "instances" / "scenarios" / "exp3.json")
+    run = replay(scenario, "two-step")
+    for t, configuration in _adopted(run, scenario):
+        report = verify(instance_at(scenario, t), configuration, target=0.0)
+        assert report.feasible, (t, report.reasons)
+    assert len(run.configurations) >= 2  # it did reconfigure
+
+
+def test_a_relay_lost_during_a_migration_does_not_come_back():
+    """exp1 re-plans at 150 s and migrates for over a minute; R1 is lost at 200 s, mid-flight.
+
+    R1's place in the configuration to come is empty when the migration ends, the loss is
+    acted on (a re-plan), and R1's id never carries a session again before that re-plan.
+    """
+    document = json.loads((ROOT / "instances" / "scenarios" / "exp1.json").read_text())
+    document["instance"] = str(PAPER / "exp1-near.json")
+    document["failures"] = [{"t_s": 200, "uav": "R1"}]
+    run = replay(read_scenario(document), "two-step")
+    moved = run.events[0]
+    assert moved.action == "re-plan" and moved.t_s < 200 < moved.t_s + moved.makespan_s
+    later = [e for e in run.events if e.t_s > 200]
+    assert later and "R1 lost" in later[0].trigger, [(e.t_s, e.trigger) for e in run.events]
+    in_place = next(s for s in run.samples if s.t_s >= moved.t_s + moved.makespan_s)
+    assert in_place.relays_aloft == moved.relays_after - 1
+
+
+def test_a_session_cut_off_is_retried_not_abandoned():
+    """A re-plan that finds nothing (fleet of 0 for a far application) is tried again later.
+
+    After the keep, the application comes back within direct reach: the loop acts again
+    (within the retry time) instead of waiting for a satisfaction that never comes.
+    """
+    instance = copy.deepcopy(ONE_APP)
+    instance["relays"]["max_fleet"] = 0
+    document = {
+        "name": "retry",
+        "instance": instance,
+        "duration_s": 400,
+        "tracks": {
+            "APP1": [
+                _point(0, 150, 90),
+                _point(10, 150, 90),
+                _point(120, 700, 90),
+                _point(200, 700, 90),
+                _point(310, 150, 90),
+            ]
+        },
+    }
+    run = replay(read_scenario(document), "two-step")
+    assert any(e.action == "keep" for e in run.events)
+    assert run.samples[-1].lam > 0.9, [(e.t_s, e.action, e.note) for e in run.events]

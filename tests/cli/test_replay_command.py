@@ -80,7 +80,6 @@ def test_the_replays_migration_is_the_one_skyhaul_migrate_plans(exp3_replay, sky
     ours = json.loads((out / "plans" / f"two-step-{k}.json").read_text())
     assert ours["vehicles"] == theirs["vehicles"] and ours["phases"] == theirs["phases"]
     assert replan["makespan_s"] == pytest.approx(ours["phases"][-1]["end_s"])
-    assert replan["min_separation_m"] >= instance.flight.safety_distance
     assert (out / "missions" / f"two-step-{k}" / "missions.json").exists()
 
 
@@ -106,3 +105,22 @@ def test_export_missions_needs_an_origin_and_says_so_before_any_work(skyhaul, tm
     assert result.returncode == 2
     assert result.stderr.startswith("exp1.json: instance.origin: mission export needs")
     assert not (tmp_path / "out").exists()
+
+
+def test_a_target_that_cannot_be_written_is_refused_before_any_work(skyhaul, tmp_path):
+    """timeline.png is a folder: exit 2 at once, and nothing is created or written."""
+    out = tmp_path / "out"
+    (out / "timeline.png").mkdir(parents=True)
+    result = skyhaul("replay", EXP3, "--out", out, "--no-progress")
+    assert result.returncode == 2 and "timeline.png" in result.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["timeline.png"]
+
+
+def test_a_mission_target_that_cannot_be_written_leaves_the_folder_as_it_was(skyhaul, tmp_path):
+    """A mission folder's manifest is a folder: exit 2 after the replay, nothing written."""
+    out = tmp_path / "out"
+    blocked = out / "missions" / "two-step-1" / "missions.json"
+    blocked.mkdir(parents=True)
+    result = skyhaul("replay", EXP3, "--out", out, "--export-missions", "--method", "two-step")
+    assert result.returncode == 2 and "missions.json" in result.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["missions"]
