@@ -20,6 +20,7 @@ and "Performance Monitoring and Adaptation".
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 from skyhaul_opt.adaptation.params import ControllerParams
@@ -28,7 +29,13 @@ from skyhaul_opt.errors import InputError, SkyhaulError
 from skyhaul_opt.heuristics.orient_all import orient_configuration
 from skyhaul_opt.instance.model import GS_ID, Instance
 from skyhaul_opt.methods import METHODS
-from skyhaul_opt.migration.plan import MigrationPlan, UnsafePlanError, plan_migration
+from skyhaul_opt.migration.moves import relief_moves
+from skyhaul_opt.migration.plan import (
+    MigrationPlan,
+    UnsafePlanError,
+    plan_migration,
+    schedule_moves,
+)
 from skyhaul_opt.solving import solve
 from skyhaul_opt.verifier import VerificationReport, verify
 
@@ -44,14 +51,17 @@ RETRY_S = 60.0  # ... or until this long has passed (a lost path is never left f
 class Observation:
     """What the loop sees at ``t_s``.
 
-    The active configuration (applications where they are), the instance of the moment, and
-    the verifier's report of the one on the other.
+    The active configuration (applications where they are), the instance of the moment, the
+    verifier's report of the one on the other, each relay's battery (share of a full one, by
+    relay id; empty without battery facts) and the charged spares at the depot.
     """
 
     t_s: float
     instance: Instance
     configuration: Configuration
     report: VerificationReport
+    energy: Mapping[str, float] = dataclasses.field(default_factory=dict)
+    spares: int = 0
 
 
 @dataclass(frozen=True)
@@ -67,12 +77,16 @@ class LoopState:
     kept_at, kept_s
         The worst satisfaction and the time when an attempt last changed nothing (``None``:
         since then it recovered above ``Th_a``, or no attempt failed).
+    relief_s
+        When a battery relief was last impossible (no spare, no safe plan): retried after
+        ``RETRY_S``.
     """
 
     below_since: float | None = None
     immediate: tuple[str, ...] = ()
     kept_at: float | None = None
     kept_s: float | None = None
+    relief_s: float | None = None
 
 
 @dataclass(frozen=True)
@@ -82,8 +96,9 @@ class Decision:
     Attributes
     ----------
     action
-        ``"none"``, ``"wait"`` (under ``Th_a``, debouncing), ``"yaw repair"``, ``"re-plan"``
-        or ``"keep"`` (a re-plan found nothing better than the active configuration).
+        ``"none"``, ``"wait"`` (under ``Th_a``, debouncing), ``"yaw repair"``, ``"re-plan"``,
+        ``"relief"`` (a spare takes a tired relay's place) or ``"keep"`` (an attempt found
+        nothing better than the active configuration).
     trigger
         Why it acted (``None`` when it did not).
     state
@@ -205,7 +220,7 @@ def _trigger(state: LoopState, observation: Observation, params: ControllerParam
         below_since = observation.t_s if below_since is None else below_since
     else:
         below_since = kept_at = kept_s = None
-    waiting = LoopState(below_since, state.immediate, kept_at, kept_s)
+    waiting = LoopState(below_since, state.immediate, kept_at, kept_s, state.relief_s)
     # after an attempt that changed nothing, wait until the worst session is clearly worse
     # or RETRY_S has passed: the same world gives the same answer
     retry = kept_s is None or observation.t_s - kept_s >= RETRY_S - 1e-9
@@ -217,6 +232,29 @@ def _trigger(state: LoopState, observation: Observation, params: ControllerParam
     if debounced and (retry or kept_at is None or worst < kept_at - RETRY_DROP):
         return f"satisfaction {worst:.3f} < Th_a {params.th_a:g}", waiting
     return None, waiting
+
+
+def _relief(state: LoopState, observation: Observation, params: ControllerParams):
+    """Trigger (b): the relay with the emptiest battery under ``Th_e``, relieved by a spare."""
+    tired = sorted((share, uav) for uav, share in observation.energy.items() if share < params.th_e)
+    if not tired:
+        return None
+    share, uav = tired[0]
+    if state.relief_s is not None and observation.t_s - state.relief_s < RETRY_S - 1e-9:
+        return None
+    trigger = f"{uav} battery {100 * share:.0f} % < Th_e {100 * params.th_e:.0f} %"
+    failed = dataclasses.replace(state, relief_s=observation.t_s)
+    if observation.spares < 1:
+        return Decision("keep", trigger, failed, note="no charged spare at the depot")
+    try:
+        moves = relief_moves(observation.instance, observation.configuration, uav)
+        plan = schedule_moves(observation.instance, moves)
+    except (UnsafePlanError, InputError) as error:
+        return Decision("keep", trigger, failed, note=f"no safe relief: {error}")
+    note = f"a spare relieves {uav}; {plan.makespan:.0f} s"
+    configuration, report = observation.configuration, observation.report
+    relieved = dataclasses.replace(state, relief_s=None)
+    return Decision("relief", trigger, relieved, configuration, report, plan, note)
 
 
 def _repair(trigger, state, current, configuration, report) -> Decision:
@@ -251,6 +289,9 @@ def decide(state: LoopState, observation: Observation, params: ControllerParams)
         The action, the configuration to adopt (with its report and migration) and the next
         state.
     """
+    relief = _relief(state, observation, params)
+    if relief is not None:
+        return relief
     trigger, waiting = _trigger(state, observation, params)
     if trigger is None:
         action = "wait" if waiting.below_since is not None else "none"

@@ -26,11 +26,11 @@ from skyhaul_opt.adaptation.controller import (
     decide,
     replan_target,
 )
-from skyhaul_opt.adaptation.model import Scenario
+from skyhaul_opt.adaptation.model import Battery, Scenario
 from skyhaul_opt.adaptation.outage import migration_outage, yaw_outage
 from skyhaul_opt.adaptation.world import instance_at, with_applications_at, without_relay
 from skyhaul_opt.configuration.model import Configuration, Solution
-from skyhaul_opt.errors import InputError, NoSolutionError
+from skyhaul_opt.errors import NoSolutionError
 from skyhaul_opt.migration.plan import MigrationPlan
 from skyhaul_opt.solving import solve
 from skyhaul_opt.verifier import VerificationReport, verify
@@ -145,16 +145,15 @@ def replay(scenario: Scenario, method: str, progress: Progress | None = None) ->
 
     Raises
     ------
-    InputError
-        For a scenario with battery facts (battery relief is not modelled yet).
+    NoSolutionError
+        When the method finds no configuration at the start.
     """
-    if scenario.battery is not None:
-        raise InputError(scenario.source, "battery", "battery relief is not modelled yet")
     params = dataclasses.replace(scenario.controller, method=method)
     run = Replay(scenario.name, method)
     run.solutions.append(_initial(scenario, method))
     active = run.solutions[0].configuration
     active_id = 0
+    batteries = _Batteries.of(scenario, active)
     fleet = scenario.instance.max_relays
     state, change = LoopState(), None
     queue = [(t, k) for k, t in enumerate(_times(scenario))]
@@ -169,20 +168,24 @@ def replay(scenario: Scenario, method: str, progress: Progress | None = None) ->
         if change is not None and not change.switched and t >= change.ends_s - 1e-9:
             # the migration's last phase is over: the new configuration is in place
             active, active_id, change.switched = change.new, change.new_id, True
-        for failure in (f for f in scenario.failures if f.t_s == t):
-            if not any(r.id == failure.uav for r in active.relays):
-                notes.append(f"{failure.uav} lost, but no such relay is aloft")
+        batteries.drain_to(t)
+        empty = [(uav, "battery empty") for uav in batteries.empty()]
+        failures = [(f.uav, "lost") for f in scenario.failures if f.t_s == t]
+        for uav, why in [*failures, *empty]:
+            if not any(r.id == uav for r in active.relays):
+                notes.append(f"{uav} {why}, but no such relay is aloft")
                 continue
-            active = without_relay(active, failure.uav)
+            active = without_relay(active, uav)
+            batteries.left.pop(uav, None)
             if change is not None and not change.switched:
-                arriving = change.renamed.get(failure.uav)  # None: it was flying home
+                arriving = change.renamed.get(uav)  # None: it was flying home
                 if arriving is not None:
                     change.new = without_relay(change.new, arriving)  # it will not arrive
             fleet = None if fleet is None else max(0, fleet - 1)
             state = dataclasses.replace(
-                state, immediate=(*state.immediate, f"{failure.uav} lost"), kept_s=None
+                state, immediate=(*state.immediate, f"{uav} {why}"), kept_s=None
             )
-            notes.append(f"{failure.uav} lost")
+            notes.append(f"{uav} {why}")
         for retask in (r for r in scenario.retasks if r.t_s == t):
             state = dataclasses.replace(
                 state, immediate=(*state.immediate, f"{retask.app} re-tasked"), kept_s=None
@@ -197,10 +200,14 @@ def replay(scenario: Scenario, method: str, progress: Progress | None = None) ->
             if t >= change.quiet_until_s - 1e-9:
                 change = None
         if change is None:
-            decision = decide(state, Observation(t, instance, current, report), params)
+            observed = Observation(
+                t, instance, current, report, batteries.shares(), batteries.spares
+            )
+            decision = decide(state, observed, params)
             state = decision.state
             if decision.configuration is not None:
                 change, event = _adopt(run, decision, current, instance, t, params.reassociation_s)
+                batteries.adopt(decision)
                 affected = change.affected
                 if change.ends_s <= t:  # a yaw-only repair: in place at once
                     active, active_id, change.switched = change.new, change.new_id, True
@@ -218,6 +225,64 @@ def replay(scenario: Scenario, method: str, progress: Progress | None = None) ->
         if progress is not None:
             progress(t)
     return run
+
+
+@dataclass
+class _Batteries:
+    """Each relay's battery (minutes of hover left, by its id in the active configuration).
+
+    Empty without battery facts. Relays launched from the depot start full; a relay's battery
+    drains by ``hover_drain_per_min`` per minute aloft and ``flight_drain_per_m`` per metre of a
+    migration's horizontal leg; a relief replaces the tired relay's battery by a spare's.
+    """
+
+    battery: Battery | None
+    left: dict[str, float]
+    spares: int
+    clock_s: float = 0.0
+
+    @classmethod
+    def of(cls, scenario: Scenario, configuration: Configuration) -> _Batteries:
+        battery = scenario.battery
+        if battery is None:
+            return cls(None, {}, 0)
+        full = {r.id: battery.capacity_min for r in configuration.relays}
+        return cls(battery, full, battery.spares)
+
+    def drain_to(self, t_s: float) -> None:
+        """Hover drain from the last call to ``t_s``."""
+        if self.battery is not None:
+            minutes = (t_s - self.clock_s) / 60.0
+            for uav in self.left:
+                self.left[uav] -= minutes * self.battery.hover_drain_per_min
+        self.clock_s = t_s
+
+    def empty(self) -> list[str]:
+        """Relays whose battery is spent: they must land (the replay counts them as lost)."""
+        return sorted(uav for uav, left in self.left.items() if left <= 0.0)
+
+    def shares(self) -> dict[str, float]:
+        """Each relay's battery as a share of a full one."""
+        if self.battery is None:
+            return {}
+        return {uav: max(0.0, left) / self.battery.capacity_min for uav, left in self.left.items()}
+
+    def adopt(self, decision: Decision) -> None:
+        """Carry the batteries over a migration or a relief (renamed, launched, relieved)."""
+        if self.battery is None or decision.plan is None:
+            return
+        flown = {}
+        for move in decision.plan.moves.relay_moves:
+            if move.to_id is None:
+                continue  # flying home
+            if move.from_id is None:  # from the depot: a full battery
+                left = self.battery.capacity_min
+                if decision.action == "relief":
+                    self.spares -= 1
+            else:
+                left = self.left.get(move.from_id, self.battery.capacity_min)
+            flown[move.to_id] = left - move.length * self.battery.flight_drain_per_m
+        self.left = flown
 
 
 def _sample(t, report: VerificationReport, affected, aloft, active: int, event: str) -> Sample:
@@ -243,7 +308,7 @@ def _adopt(run: Replay, decision: Decision, current, instance, t: float, reassoc
     new, report = decision.configuration, decision.report
     assert new is not None and report is not None  # the caller checked
     record = {"time_s": t, "action": decision.action, "trigger": decision.trigger}
-    label = run.method if decision.plan is not None else "yaw repair"
+    label = {"yaw repair": "yaw repair", "relief": "relief"}.get(decision.action, run.method)
     run.solutions.append(Solution(instance.name, new, label, 0.0, record, report.metrics()))
     new_id = len(run.solutions) - 1
     plan = decision.plan

@@ -8,7 +8,7 @@ import sys
 from tqdm import tqdm
 
 from skyhaul_opt.adaptation.mission_export import check_exportable, replay_exports
-from skyhaul_opt.adaptation.outputs import check_replay_folder, write_replay
+from skyhaul_opt.adaptation.outputs import ACTED, check_replay_folder, write_replay
 from skyhaul_opt.adaptation.params import ControllerParams
 from skyhaul_opt.adaptation.read import read_scenario
 from skyhaul_opt.adaptation.replay import Replay, replay
@@ -76,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
     exports = replay_exports(scenario, runs) if args.export_missions else {}
     written = write_replay(runs, args.out, exports)
     for run_ in runs:
-        acted = [e for e in run_.events if e.action in ("re-plan", "yaw repair")]
+        acted = [e for e in run_.events if e.action in ACTED]
         last = run_.samples[-1]
         print(
             f"{run_.method:<10} {len(acted)} reconfiguration(s); at {last.t_s:g} s:"

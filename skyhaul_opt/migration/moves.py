@@ -245,3 +245,58 @@ def plan_moves(
         )
     )
     return MovePlan(moves, matching, method)
+
+
+def relief_moves(
+    instance: Instance,
+    configuration: Configuration,
+    tired: str,
+    depot: tuple[float, float] = (0.0, 0.0),
+) -> MovePlan:
+    """A battery relief: a spare flies from the depot to relay ``tired``'s place, which flies home.
+
+    Every other vehicle stays. The configuration is the same before and after; only the
+    vehicle that holds relay ``tired``'s place changes (``new-<tired>``).
+
+    Raises
+    ------
+    KeyError
+        When ``configuration`` has no relay ``tired``.
+    """
+    stay = plan_moves(instance, configuration, configuration, depot)
+    pose = next(r for r in configuration.relays if r.id == tired)
+    occupied = [
+        (0.0, 0.0),
+        *((n.x, n.y) for n in (*configuration.relays, *configuration.applications)),
+    ]
+    home, launch = depot_slots(instance, depot, 2, occupied)
+    taken = {m.vehicle for m in stay.moves}
+    spare = f"new-{tired}"
+    while spare in taken:
+        spare = f"new-{spare}"
+    relief = [
+        Move(
+            tired,
+            "relay",
+            (pose.x, pose.y),
+            home,
+            end_on_ground=True,
+            yaw_start=pose.yaw,
+            yaw_end=pose.yaw,
+            from_id=tired,
+            to_id=None,
+        ),
+        Move(
+            spare,
+            "relay",
+            launch,
+            (pose.x, pose.y),
+            start_on_ground=True,
+            yaw_start=pose.yaw,
+            yaw_end=pose.yaw,
+            from_id=None,
+            to_id=tired,
+        ),
+    ]
+    kept = [m for m in stay.moves if m.from_id != tired]
+    return MovePlan([*relief, *kept], stay.matching, "relief")

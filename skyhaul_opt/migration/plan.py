@@ -152,6 +152,27 @@ def plan_migration(
     >>> plan.safety.safe, len(plan.moves.moves), plan.layers_used
     (True, 4, [0, 1])
     """
+    moves = plan_moves(instance, old, new, depot, matching)
+    return schedule_moves(instance, moves, depot, matching, exact_limit)
+
+
+def schedule_moves(
+    instance: Instance,
+    moves: MovePlan,
+    depot: tuple[float, float] = (0.0, 0.0),
+    matching: str = "threshold",
+    exact_limit: int = 60,
+) -> MigrationPlan:
+    """Layers, phases and the safety check for given moves (the second half of a migration).
+
+    :func:`plan_migration` gives it the M2BM moves; a battery relief
+    (:func:`skyhaul_opt.migration.moves.relief_moves`) gives it its own.
+
+    Raises
+    ------
+    InputError, UnsafePlanError
+        As :func:`plan_migration`.
+    """
     band, flight = instance.altitude, instance.flight
     if band.layer_spacing < flight.safety_distance - 1e-9:
         raise InputError(
@@ -160,7 +181,6 @@ def plan_migration(
             f"must be at least the safety distance ({flight.safety_distance:g} m) so that layers"
             f" keep vehicles apart, got {band.layer_spacing:g}",
         )
-    moves = plan_moves(instance, old, new, depot, matching)
     conflicts = conflict_graph(moves.moves, flight.safety_distance)
     colouring = colour_conflicts(conflicts, exact_limit=exact_limit)
     layers = layer_sequence(instance, colouring.colours)
