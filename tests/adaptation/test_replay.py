@@ -48,7 +48,7 @@ def _orbit(debounce: float = 10.0) -> dict:
 
 def _adopted(run, scenario):
     """(time, configuration) of every configuration the replay adopted, the first at t = 0."""
-    times = [0.0] + [e.t_s for e in run.events if e.action in ("re-plan", "yaw repair")]
+    times = [0.0] + [e.t_s for e in run.events if e.action in ("re-plan", "yaw repair", "relief")]
     return list(zip(times, run.configurations, strict=True))
 
 
@@ -201,3 +201,20 @@ def test_a_session_cut_off_is_retried_not_abandoned():
     run = replay(read_scenario(document), "two-step")
     assert any(e.action == "keep" for e in run.events)
     assert run.samples[-1].lam > 0.9, [(e.t_s, e.action, e.note) for e in run.events]
+
+
+def test_the_field_day_scenario_exercises_every_trigger():
+    """Our long scenario: a lost relay, a re-tasking, battery reliefs and spent batteries.
+
+    Each is acted on (a re-plan, a repair or a relief), and everything adopted passes the
+    verifier at the time it is adopted.
+    """
+    scenario = read_scenario(ROOT / "instances" / "scenarios" / "field-day.json")
+    run = replay(scenario, "two-step")
+    triggers = " ".join(e.trigger for e in run.events)
+    for words in ("R2 lost", "APP2 re-tasked", "battery", "battery empty"):
+        assert words in triggers, words
+    assert sum(e.action == "relief" for e in run.events) == scenario.battery.spares
+    for t, configuration in _adopted(run, scenario):
+        report = verify(instance_at(scenario, t), configuration, target=0.0)
+        assert report.feasible, (t, report.reasons)
