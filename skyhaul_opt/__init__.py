@@ -23,6 +23,12 @@ from typing import TYPE_CHECKING, Any
 # The public names and the modules they live in: imported on first use (PEP 562), so that
 # ``import skyhaul_opt`` and the command line, which needs only part of the package, stay fast.
 _EXPORTS = {
+    "ControllerParams": "skyhaul_opt.adaptation.params",
+    "Replay": "skyhaul_opt.adaptation.replay",
+    "Scenario": "skyhaul_opt.adaptation.model",
+    "read_scenario": "skyhaul_opt.adaptation.read",
+    "replay": "skyhaul_opt.adaptation.replay",
+    "write_replay": "skyhaul_opt.adaptation.outputs",
     "Configuration": "skyhaul_opt.configuration",
     "NodePose": "skyhaul_opt.configuration",
     "PathShare": "skyhaul_opt.configuration",
@@ -77,6 +83,11 @@ _EXPORTS = {
 }
 
 if TYPE_CHECKING:
+    from skyhaul_opt.adaptation.model import Scenario
+    from skyhaul_opt.adaptation.outputs import write_replay
+    from skyhaul_opt.adaptation.params import ControllerParams
+    from skyhaul_opt.adaptation.read import read_scenario
+    from skyhaul_opt.adaptation.replay import Replay, replay
     from skyhaul_opt.configuration import (
         Configuration,
         NodePose,
@@ -142,6 +153,7 @@ __all__ = [
     "AirPartParams",
     "BaselineStatistics",
     "Configuration",
+    "ControllerParams",
     "GridParameters",
     "InfeasibleInstanceError",
     "InputError",
@@ -161,7 +173,9 @@ __all__ = [
     "PathShare",
     "ProvenInfeasibleError",
     "RadialStatistics",
+    "Replay",
     "Result",
+    "Scenario",
     "SearchStatistics",
     "SkyhaulError",
     "Solution",
@@ -182,11 +196,14 @@ __all__ = [
     "plot_network",
     "read_instance",
     "read_plan",
+    "read_scenario",
     "read_solution",
+    "replay",
     "solve",
     "verify",
     "write_export",
     "write_instance",
     "write_plan",
+    "write_replay",
     "write_solution",
 ]
