@@ -74,9 +74,11 @@ class LoopState:
         When the worst session's satisfaction fell below ``Th_a`` (``None``: it is not).
     immediate
         Triggers that act at once, without debounce: re-tasking and lost relays.
-    kept_at, kept_s
-        The worst satisfaction and the time when an attempt last changed nothing (``None``:
-        since then it recovered above ``Th_a``, or no attempt failed).
+    kept_at, retry_at
+        The worst satisfaction when an attempt last changed nothing, and the time from which
+        the loop tries again (``None``: since then it recovered above ``Th_a``, or no attempt
+        failed). After "nothing better" it waits ``RETRY_S``; after a transient refusal (no
+        safe migration while an application flies past a relay, say) one debounce period.
     relief_s
         When a battery relief was last impossible (no spare, no safe plan): retried after
         ``RETRY_S``.
@@ -85,7 +87,7 @@ class LoopState:
     below_since: float | None = None
     immediate: tuple[str, ...] = ()
     kept_at: float | None = None
-    kept_s: float | None = None
+    retry_at: float | None = None
     relief_s: float | None = None
 
 
@@ -215,15 +217,15 @@ def full_replan(
 def _trigger(state: LoopState, observation: Observation, params: ControllerParams):
     """The trigger that fires now (or ``None``), and the state without it."""
     worst = worst_satisfaction(observation.report)
-    below_since, kept_at, kept_s = state.below_since, state.kept_at, state.kept_s
+    below_since, kept_at, retry_at = state.below_since, state.kept_at, state.retry_at
     if worst < params.th_a - 1e-12:
         below_since = observation.t_s if below_since is None else below_since
     else:
-        below_since = kept_at = kept_s = None
-    waiting = LoopState(below_since, state.immediate, kept_at, kept_s, state.relief_s)
+        below_since = kept_at = retry_at = None
+    waiting = LoopState(below_since, state.immediate, kept_at, retry_at, state.relief_s)
     # after an attempt that changed nothing, wait until the worst session is clearly worse
     # or RETRY_S has passed: the same world gives the same answer
-    retry = kept_s is None or observation.t_s - kept_s >= RETRY_S - 1e-9
+    retry = retry_at is None or observation.t_s >= retry_at - 1e-9
     if state.immediate and retry:
         return "; ".join(state.immediate), waiting
     debounced = (
@@ -319,10 +321,12 @@ def decide(state: LoopState, observation: Observation, params: ControllerParams)
             return Decision("re-plan", trigger, cleared, configuration, report, plan, note)
         why = f"{params.method} finds lambda {report.lam:.3f}, not above {current:.3f}"
         pending: tuple[str, ...] = ()
-    else:
-        why, pending = replanned, state.immediate  # nothing to compare: try again later
+        wait = RETRY_S
+    else:  # nothing to compare (e.g. no safe migration yet): try again soon
+        why, pending, wait = replanned, state.immediate, params.debounce_s
     if repaired is not None and repaired[1].lam > current + LAMBDA_SLACK:
         return _repair(trigger, cleared, current, *repaired)  # better than nothing
     worst = worst_satisfaction(observation.report)
-    kept = LoopState(waiting.below_since, pending, worst, observation.t_s)
+    retry = observation.t_s + max(wait, params.period_s)
+    kept = LoopState(waiting.below_since, pending, worst, retry, state.relief_s)
     return Decision("keep", trigger, kept, note=why)

@@ -183,12 +183,12 @@ def replay(scenario: Scenario, method: str, progress: Progress | None = None) ->
                     change.new = without_relay(change.new, arriving)  # it will not arrive
             fleet = None if fleet is None else max(0, fleet - 1)
             state = dataclasses.replace(
-                state, immediate=(*state.immediate, f"{uav} {why}"), kept_s=None
+                state, immediate=(*state.immediate, f"{uav} {why}"), retry_at=None
             )
             notes.append(f"{uav} {why}")
         for retask in (r for r in scenario.retasks if r.t_s == t):
             state = dataclasses.replace(
-                state, immediate=(*state.immediate, f"{retask.app} re-tasked"), kept_s=None
+                state, immediate=(*state.immediate, f"{retask.app} re-tasked"), retry_at=None
             )
             notes.append(f"{retask.app} re-tasked")
         instance = instance_at(scenario, t, fleet)
