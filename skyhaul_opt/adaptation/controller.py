@@ -78,7 +78,10 @@ class LoopState:
         The worst satisfaction when an attempt last changed nothing, and the time from which
         the loop tries again (``None``: since then it recovered above ``Th_a``, or no attempt
         failed). After "nothing better" it waits ``RETRY_S``; after a transient refusal (no
-        safe migration while an application flies past a relay, say) one debounce period.
+        safe migration while an application flies past a relay, say) one debounce period,
+        doubled after each further refusal up to ``RETRY_S``.
+    refusals
+        Transient refusals in a row (the back-off's exponent).
     relief_s
         When a battery relief was last impossible (no spare, no safe plan): retried after
         ``RETRY_S``.
@@ -89,6 +92,7 @@ class LoopState:
     kept_at: float | None = None
     retry_at: float | None = None
     relief_s: float | None = None
+    refusals: int = 0
 
 
 @dataclass(frozen=True)
@@ -222,7 +226,8 @@ def _trigger(state: LoopState, observation: Observation, params: ControllerParam
         below_since = observation.t_s if below_since is None else below_since
     else:
         below_since = kept_at = retry_at = None
-    waiting = LoopState(below_since, state.immediate, kept_at, retry_at, state.relief_s)
+    refusals = state.refusals if below_since is not None else 0
+    waiting = LoopState(below_since, state.immediate, kept_at, retry_at, state.relief_s, refusals)
     # after an attempt that changed nothing, wait until the worst session is clearly worse
     # or RETRY_S has passed: the same world gives the same answer
     retry = retry_at is None or observation.t_s >= retry_at - 1e-9
@@ -321,12 +326,13 @@ def decide(state: LoopState, observation: Observation, params: ControllerParams)
             return Decision("re-plan", trigger, cleared, configuration, report, plan, note)
         why = f"{params.method} finds lambda {report.lam:.3f}, not above {current:.3f}"
         pending: tuple[str, ...] = ()
-        wait = RETRY_S
-    else:  # nothing to compare (e.g. no safe migration yet): try again soon
-        why, pending, wait = replanned, state.immediate, params.debounce_s
+        wait, refusals = RETRY_S, 0
+    else:  # nothing to compare (e.g. no safe migration yet): try again soon, backing off
+        why, pending, refusals = replanned, state.immediate, state.refusals + 1
+        wait = min(RETRY_S, params.debounce_s * 2 ** (refusals - 1))
     if repaired is not None and repaired[1].lam > current + LAMBDA_SLACK:
         return _repair(trigger, cleared, current, *repaired)  # better than nothing
     worst = worst_satisfaction(observation.report)
     retry = observation.t_s + max(wait, params.period_s)
-    kept = LoopState(waiting.below_since, pending, worst, retry, state.relief_s)
+    kept = LoopState(waiting.below_since, pending, worst, retry, state.relief_s, refusals)
     return Decision("keep", trigger, kept, note=why)
