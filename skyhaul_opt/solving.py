@@ -24,7 +24,8 @@ from skyhaul_opt.errors import (
 from skyhaul_opt.instance.feasibility import check_sessions_feasible
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.logs import MILP, PROGRESS
-from skyhaul_opt.methods import DEFAULT_METHOD, METHODS, Hooks, Method, get_method
+from skyhaul_opt.method_runs import Hooks
+from skyhaul_opt.methods import DEFAULT_METHOD, METHODS, Method, get_method
 from skyhaul_opt.params import Params
 from skyhaul_opt.result import Result, Status
 from skyhaul_opt.verifier import VerificationReport, verify

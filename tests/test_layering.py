@@ -20,7 +20,7 @@ LAYERS: list[set[str]] = [
     {"mip", "plotting"},  # generic MILP plumbing; maps and capacity pictures
     {"heuristics"},
     {"formulations"},  # the MILP windows and the convex reference use heuristics' pieces
-    {"statistics", "methods"},
+    {"statistics", "method_runs", "methods"},
     {"result", "solving"},
     {"tradeoff", "suites", "migration", "missions"},
     {"adaptation"},  # the control loop: solves, verifies, migrates

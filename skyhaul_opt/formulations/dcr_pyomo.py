@@ -54,12 +54,10 @@ The model is built from the same :class:`~.tables.Tables` as the matrix model
 
 from __future__ import annotations
 
-import math
 from collections import defaultdict
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
 import pyomo.environ as pyo
 
 from skyhaul_opt.formulations.kinds import GS, SITE
@@ -387,50 +385,3 @@ def _objective(b: _Build) -> None:
         m.satisfaction = pyo.Objective(expr=m.lam, sense=pyo.maximize)
     else:
         m.relays = pyo.Objective(expr=sum(m.u[p] for p in m.P), sense=pyo.minimize)
-
-
-def pyomo_values(built: PyomoDCR) -> np.ndarray:
-    """The Pyomo solution as a column vector in the matrix model's layout."""
-    model, cols = built.model, built.columns
-    values = np.zeros(cols.count)
-    yaw_key, arc_key, combo_key = built.yaw_keys, built.arc_keys, built.combo_keys
-
-    def value(var) -> float:
-        v = var.value
-        return 0.0 if v is None or (isinstance(v, float) and math.isnan(v)) else float(v)
-
-    for index, key in enumerate(yaw_key):
-        values[cols.z + index] = value(model.z[key])
-    for index, key in enumerate(arc_key):
-        values[cols.x + index] = value(model.x[key])
-    for index, key in enumerate(combo_key):
-        values[cols.g + index] = value(model.g[key])
-    if cols.lam is not None:
-        values[cols.lam] = value(model.lam)
-    if cols.w is not None:
-        for index, key in enumerate(arc_key):
-            values[cols.w + index] = value(model.w[key])
-    if cols.v is not None:
-        for index, key in enumerate(model.V):
-            values[cols.v + index] = value(model.v[key])
-    return values
-
-
-def set_pyomo_values(built: PyomoDCR, values: np.ndarray) -> None:
-    """Load a column vector (a warm start) into the Pyomo variables."""
-    model, cols = built.model, built.columns
-    yaw_key, arc_key, combo_key = built.yaw_keys, built.arc_keys, built.combo_keys
-    for index, key in enumerate(yaw_key):
-        model.z[key].value = round(values[cols.z + index])
-    for index, key in enumerate(arc_key):
-        model.x[key].value = values[cols.x + index]
-    for index, key in enumerate(combo_key):
-        model.g[key].value = values[cols.g + index]
-    if cols.lam is not None:
-        model.lam.value = values[cols.lam]
-    if cols.w is not None:
-        for index, key in enumerate(arc_key):
-            model.w[key].value = values[cols.w + index]
-    if cols.v is not None:
-        for index, key in enumerate(model.V):
-            model.v[key].value = round(values[cols.v + index])

@@ -14,7 +14,8 @@ import pyomo.environ as pyo
 from pyomo.opt import SolverStatus, TerminationCondition
 
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.formulations.dcr_pyomo import PyomoDCR, pyomo_values, set_pyomo_values
+from skyhaul_opt.formulations.dcr_pyomo import PyomoDCR
+from skyhaul_opt.formulations.dcr_pyomo_values import pyomo_values, set_pyomo_values
 from skyhaul_opt.mip.highs import MilpOutcome, SolverSettings, _state
 
 # Option names of common solvers for time limit, relative gap and threads.

@@ -6,7 +6,8 @@ import numpy as np
 import pyomo.environ as pyo
 import pytest
 
-from skyhaul_opt.formulations.dcr_pyomo import build_pyomo_model, pyomo_values
+from skyhaul_opt.formulations.dcr_pyomo import build_pyomo_model
+from skyhaul_opt.formulations.dcr_pyomo_values import pyomo_values
 from skyhaul_opt.formulations.matrix_model import build_matrix_model
 from skyhaul_opt.formulations.tables import build_tables
 from skyhaul_opt.formulations.variant import Variant
