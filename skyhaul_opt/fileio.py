@@ -18,6 +18,7 @@ import math
 import os
 import re
 import stat
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -224,6 +225,22 @@ def read_json(path: str | os.PathLike[str]) -> Any:
     """
     source = Path(path).name or str(path)
     return parse_json_text(decode_utf8(read_limited_bytes(path), source), source)
+
+
+def read_source(source: str | os.PathLike[str] | Mapping[str, Any]) -> tuple[Any, str, Path]:
+    """What a reader that takes a path or a parsed document starts from.
+
+    Returns
+    -------
+    tuple
+        The document, its name for messages (the file name, or ``"<dict>"``) and the folder
+        that relative references inside it are resolved against (the file's, or the working
+        directory for a document already in memory).
+    """
+    if isinstance(source, Mapping):
+        return dict(source), "<dict>", Path(".")
+    path = Path(source)
+    return read_json(path), path.name, path.parent
 
 
 def dumps_json(document: Any) -> str:

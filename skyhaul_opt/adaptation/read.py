@@ -29,7 +29,7 @@ from skyhaul_opt.adaptation.model import (
 from skyhaul_opt.adaptation.params import ControllerParams
 from skyhaul_opt.adaptation.scenario_file import ScenarioFile, WaypointSpec
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.fileio import read_json
+from skyhaul_opt.fileio import read_source
 from skyhaul_opt.instance.build import instance_from_document, read_instance
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.instance.naming import relay_prefix
@@ -83,10 +83,8 @@ def read_scenario(source: str | os.PathLike[str] | Mapping[str, Any]) -> Scenari
     ...
     skyhaul_opt.errors.InputError: <dict>: controller.th_a: must be <= 1, got 1.5
     """
-    if isinstance(source, Mapping):
-        return scenario_from_document(dict(source), source="<dict>")
-    path = Path(source)
-    return scenario_from_document(read_json(path), source=path.name, base_dir=path.parent)
+    document, name, folder = read_source(source)
+    return scenario_from_document(document, source=name, base_dir=folder)
 
 
 def scenario_from_document(

@@ -22,7 +22,7 @@ from skyhaul_opt.capacity.profile_file import (
     read_profile,
 )
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.fileio import read_json
+from skyhaul_opt.fileio import read_source
 from skyhaul_opt.geometry import TWO_PI, wrap_angle
 from skyhaul_opt.instance.model import (
     GS_ID,
@@ -72,10 +72,8 @@ def read_instance(source: str | os.PathLike[str] | Mapping[str, Any]) -> Instanc
     >>> inst.name, len(inst.applications)
     ('exp1-far', 2)
     """
-    if isinstance(source, Mapping):
-        return instance_from_document(dict(source), source="<dict>")
-    path = Path(source)
-    return instance_from_document(read_json(path), source=path.name, base_dir=path.parent)
+    document, name, folder = read_source(source)
+    return instance_from_document(document, source=name, base_dir=folder)
 
 
 def instance_from_document(
