@@ -4,8 +4,10 @@ SkyHaul's "Performance Monitoring and Adaptation": the loop triggers a configura
 when (a) a session's satisfaction falls below ``Th_a``, (b) a UAV needs energy, or (c) an
 application is re-tasked; a lost relay triggers one too. It first tries a yaw-only repair
 (Solve_Orient on the UAVs that carry the affected sessions, no UAV moves) and adopts it when
-the verifier gives at least ``repair_lambda``; otherwise it re-plans in full with the chosen
-method and plans the migration (M2BM with altitude layers, safety-checked).
+the verifier gives at least ``repair_lambda``; otherwise it rebuilds the affected applications'
+own chains, every other UAV staying put (:mod:`.chain_repair`, beyond the paper; adopted at
+``repair_lambda`` too), and otherwise re-plans in full with the chosen method. Every move is
+planned as a migration (M2BM with altitude layers, safety-checked).
 
 :func:`decide` takes the loop's state and one observation and returns a :class:`Decision`
 with the next state; it reads no clock and writes nothing, so the replay drives it on the
@@ -23,7 +25,9 @@ import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+from skyhaul_opt.adaptation.chain_repair import chain_repair
 from skyhaul_opt.adaptation.params import ControllerParams
+from skyhaul_opt.adaptation.world import crowding
 from skyhaul_opt.configuration.model import Configuration
 from skyhaul_opt.errors import InputError, SkyhaulError
 from skyhaul_opt.heuristics.orient_all import orient_configuration
@@ -45,6 +49,7 @@ LAMBDA_SLACK = 1e-9  # a re-plan must beat the active lambda by more than this t
 # debounce period would only fill the event log
 RETRY_DROP = 0.02
 RETRY_S = 60.0  # ... or until this long has passed (a lost path is never left for good)
+MIN_SURPLUS = 2  # relays: one extra relay is not worth a fleet-wide migration
 
 
 @dataclass(frozen=True)
@@ -85,6 +90,10 @@ class LoopState:
     relief_s
         When a battery relief was last impossible (no spare, no safe plan): retried after
         ``RETRY_S``.
+    reference
+        The relay count the surplus trigger measures from: that of the last full re-plan (or
+        of the configuration first observed, or the count a consolidating re-plan could not
+        improve on). ``None`` until the first observation.
     """
 
     below_since: float | None = None
@@ -93,6 +102,7 @@ class LoopState:
     retry_at: float | None = None
     relief_s: float | None = None
     refusals: int = 0
+    reference: int | None = None
 
 
 @dataclass(frozen=True)
@@ -102,7 +112,8 @@ class Decision:
     Attributes
     ----------
     action
-        ``"none"``, ``"wait"`` (under ``Th_a``, debouncing), ``"yaw repair"``, ``"re-plan"``,
+        ``"none"``, ``"wait"`` (under ``Th_a``, debouncing), ``"yaw repair"``,
+        ``"chain repair"``, ``"re-plan"``,
         ``"relief"`` (a spare takes a tired relay's place) or ``"keep"`` (an attempt found
         nothing better than the active configuration).
     trigger
@@ -113,7 +124,7 @@ class Decision:
         The configuration to adopt and the verifier's report of it now (``None`` unless the
         action is a repair or a re-plan).
     plan
-        The migration to it (a re-plan whose UAVs move; ``None`` for a yaw repair).
+        The migration to it (a chain repair or a re-plan; ``None`` for a yaw repair).
     note
         One line for the event log.
     """
@@ -147,6 +158,13 @@ def _carriers(configuration: Configuration, sessions: list[str]) -> set[str]:
     }
 
 
+def _intact(observation: Observation) -> bool:
+    """Whether every UAV on the routes is there (not after a lost relay)."""
+    configuration, instance = observation.configuration, observation.instance
+    present = {GS_ID, *(r.id for r in configuration.relays), *instance.application_index}
+    return _carriers(configuration, list(configuration.routes)) <= present
+
+
 def yaw_repair(
     observation: Observation, sessions: list[str]
 ) -> tuple[Configuration, VerificationReport] | None:
@@ -159,8 +177,7 @@ def yaw_repair(
         is gone (a lost relay: only a re-plan helps).
     """
     configuration, instance = observation.configuration, observation.instance
-    present = {GS_ID, *(r.id for r in configuration.relays), *instance.application_index}
-    if not _carriers(configuration, list(configuration.routes)) <= present:
+    if not _intact(observation):
         return None
     oriented = orient_configuration(instance, list(configuration.relays), configuration.routes)
     carriers = _carriers(configuration, sessions)
@@ -202,6 +219,9 @@ def full_replan(
         from where the UAVs are (e.g. an application has flown within the safety distance of
         a relay: the loop does not steer relays out of its way yet).
     """
+    crowded = crowding(observation.instance)
+    if crowded is not None:
+        return f"no configuration is placeable while {crowded}"
     try:
         result = solve(observation.instance, params.method, replan_target(params.method, params))
     except SkyhaulError as error:
@@ -227,7 +247,9 @@ def _trigger(state: LoopState, observation: Observation, params: ControllerParam
     else:
         below_since = kept_at = retry_at = None
     refusals = state.refusals if below_since is not None else 0
-    waiting = LoopState(below_since, state.immediate, kept_at, retry_at, state.relief_s, refusals)
+    waiting = dataclasses.replace(
+        state, below_since=below_since, kept_at=kept_at, retry_at=retry_at, refusals=refusals
+    )
     # after an attempt that changed nothing, wait until the worst session is clearly worse
     # or RETRY_S has passed: the same world gives the same answer
     retry = retry_at is None or observation.t_s >= retry_at - 1e-9
@@ -264,9 +286,66 @@ def _relief(state: LoopState, observation: Observation, params: ControllerParams
     return Decision("relief", trigger, relieved, configuration, report, plan, note)
 
 
+def _surplus(state: LoopState, observation: Observation, params: ControllerParams):
+    """Trigger (d), beyond the paper: more relays aloft than a full re-plan would need.
+
+    Chain repairs add relays; when the relays aloft exceed ``state.reference`` by more than
+    ``params.surplus`` (a share of it) and by at least ``MIN_SURPLUS``, a full re-plan runs
+    and is adopted when it needs fewer relays at no lower ``lambda``. Otherwise the count
+    aloft becomes the reference, so the next attempt waits for that much more growth.
+    """
+    relays = len(observation.configuration.relays)
+    reference = state.reference
+    if not params.chain_repair or reference is None:
+        return None  # without chain repairs, only full re-plans change the relay count
+    extra = relays - reference
+    if extra < MIN_SURPLUS or extra <= params.surplus * reference + 1e-9:
+        return None
+    trigger = f"{relays} relays aloft, {reference} after the last full re-plan"
+    replanned = full_replan(observation, params)
+    if isinstance(replanned, tuple):
+        configuration, report, plan = replanned
+        fewer = len(configuration.relays) < relays
+        if fewer and report.lam >= observation.report.lam - LAMBDA_SLACK:
+            note = (
+                f"{params.method}: {relays} -> {len(configuration.relays)} relays, lambda"
+                f" {observation.report.lam:.3f} -> {report.lam:.3f}; migration"
+                f" {plan.makespan:.0f} s"
+            )
+            cleared = LoopState(reference=len(configuration.relays))
+            return Decision("re-plan", trigger, cleared, configuration, report, plan, note)
+        why = f"{params.method} needs {len(configuration.relays)} relays at lambda {report.lam:.3f}"
+    else:
+        why = replanned
+    kept = dataclasses.replace(state, reference=relays)
+    return Decision("keep", trigger, kept, note=why)
+
+
 def _repair(trigger, state, current, configuration, report) -> Decision:
     note = f"yaw-only repair: lambda {current:.3f} -> {report.lam:.3f}, no UAV moves"
     return Decision("yaw repair", trigger, state, configuration, report, None, note)
+
+
+def _chain_repair(trigger, state, observation, params, sessions) -> Decision | None:
+    """A chain repair reaching ``repair_lambda``, as a decision (``None``: there is none)."""
+    if not params.chain_repair or not _intact(observation):
+        return None
+    repaired = chain_repair(
+        observation.instance,
+        observation.configuration,
+        sessions,
+        params.replan_target,
+        params.repair_lambda,
+    )
+    if repaired is None:
+        return None
+    configuration, report, plan = repaired
+    note = (
+        f"chain repair: lambda {observation.report.lam:.3f} -> {report.lam:.3f} with"
+        f" {len(configuration.relays)} relays; migration {plan.makespan:.0f} s"
+    )
+    cleared = LoopState(reference=state.reference)
+    return Decision("chain repair", trigger, cleared, configuration, report, plan, note)
 
 
 def _served(report: VerificationReport) -> int:
@@ -296,14 +375,19 @@ def decide(state: LoopState, observation: Observation, params: ControllerParams)
         The action, the configuration to adopt (with its report and migration) and the next
         state.
     """
+    if state.reference is None:
+        state = dataclasses.replace(state, reference=len(observation.configuration.relays))
     relief = _relief(state, observation, params)
     if relief is not None:
         return relief
     trigger, waiting = _trigger(state, observation, params)
     if trigger is None:
+        surplus = _surplus(waiting, observation, params)
+        if surplus is not None:
+            return surplus
         action = "wait" if waiting.below_since is not None else "none"
         return Decision(action, None, waiting)
-    cleared = LoopState()
+    cleared = LoopState(reference=state.reference)
     current = observation.report.lam
     repaired = None
     if not state.immediate:  # trigger (a): a yaw-only repair first
@@ -313,6 +397,9 @@ def decide(state: LoopState, observation: Observation, params: ControllerParams)
             repaired = None  # e.g. an application has flown too close to a relay
         if repaired is not None and repaired[1].lam >= params.repair_lambda - 1e-12:
             return _repair(trigger, cleared, current, *repaired)
+        rebuilt = _chain_repair(trigger, state, observation, params, sessions)
+        if rebuilt is not None:
+            return rebuilt
     replanned = full_replan(observation, params)
     if isinstance(replanned, tuple):
         configuration, report, plan = replanned
@@ -323,6 +410,7 @@ def decide(state: LoopState, observation: Observation, params: ControllerParams)
                 f"{params.method}: lambda {current:.3f} -> {report.lam:.3f} with"
                 f" {len(configuration.relays)} relays; migration {plan.makespan:.0f} s"
             )
+            cleared = LoopState(reference=len(configuration.relays))
             return Decision("re-plan", trigger, cleared, configuration, report, plan, note)
         why = f"{params.method} finds lambda {report.lam:.3f}, not above {current:.3f}"
         pending: tuple[str, ...] = ()
@@ -334,5 +422,7 @@ def decide(state: LoopState, observation: Observation, params: ControllerParams)
         return _repair(trigger, cleared, current, *repaired)  # better than nothing
     worst = worst_satisfaction(observation.report)
     retry = observation.t_s + max(wait, params.period_s)
-    kept = LoopState(waiting.below_since, pending, worst, retry, state.relief_s, refusals)
+    kept = dataclasses.replace(
+        waiting, immediate=pending, kept_at=worst, retry_at=retry, refusals=refusals
+    )
     return Decision("keep", trigger, kept, note=why)

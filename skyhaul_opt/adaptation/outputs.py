@@ -30,7 +30,7 @@ from skyhaul_opt.missions.write import check_export_targets, write_export
 from skyhaul_opt.plotting.save import render_figure
 from skyhaul_opt.safe_output import atomic_write_text, atomic_write_with, check_output_target
 
-ACTED = ("re-plan", "yaw repair", "relief")
+ACTED = ("re-plan", "chain repair", "yaw repair", "relief")
 
 
 def timeline_text(replays: Sequence[Replay]) -> str:

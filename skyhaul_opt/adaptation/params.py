@@ -65,6 +65,20 @@ class ControllerParams(Params):
         minimum=0.0,
         maximum=1.0,
     )
+    chain_repair: bool = parameter(
+        True,
+        help="when a yaw-only repair does not suffice, first rebuild the affected"
+        " applications' own chains (every other UAV stays) and re-plan in full only if that"
+        " fails too (beyond the paper: its loop goes straight to a full re-plan)",
+    )
+    surplus: float = parameter(
+        0.25,
+        help="trigger (d), with chain repairs (which add relays): re-plan in full when the"
+        " relays aloft exceed the last full re-plan's count by more than this share; adopted"
+        " when it needs fewer relays at no lower lambda",
+        minimum=0.0,
+        maximum=100.0,
+    )
     replan_target: float = parameter(
         1.0,
         help="the target lambda of a full re-plan (its best verified configuration is adopted"

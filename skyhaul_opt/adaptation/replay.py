@@ -308,7 +308,8 @@ def _adopt(run: Replay, decision: Decision, current, instance, t: float, reassoc
     new, report = decision.configuration, decision.report
     assert new is not None and report is not None  # the caller checked
     record = {"time_s": t, "action": decision.action, "trigger": decision.trigger}
-    label = {"yaw repair": "yaw repair", "relief": "relief"}.get(decision.action, run.method)
+    repairs = ("yaw repair", "chain repair", "relief")
+    label = decision.action if decision.action in repairs else run.method
     run.solutions.append(Solution(instance.name, new, label, 0.0, record, report.metrics()))
     new_id = len(run.solutions) - 1
     plan = decision.plan

@@ -8,6 +8,7 @@ evaluated by the verifier on the instance of the moment (positions and demands a
 from __future__ import annotations
 
 import dataclasses
+import math
 
 from skyhaul_opt.adaptation.model import Scenario
 from skyhaul_opt.configuration.model import Configuration, NodePose
@@ -54,3 +55,24 @@ def without_relay(configuration: Configuration, relay: str) -> Configuration:
     """``configuration`` after relay ``relay`` is lost: routes through it stay, and break."""
     kept = tuple(r for r in configuration.relays if r.id != relay)
     return dataclasses.replace(configuration, relays=kept)
+
+
+def crowding(instance: Instance) -> str | None:
+    """Why no configuration is placeable now (two applications, or one and the GS, too close).
+
+    ``None`` when every application keeps the safety distance from the others and the GS.
+    The scenario's tracks may bring two applications that close; every method would then
+    search in vain (the verifier rejects any configuration), so the controller waits instead.
+    """
+    limit = instance.flight.safety_distance
+    apps = instance.applications
+    for i, app in enumerate(apps):
+        if app.radius < limit:
+            return f"{app.id} is {app.radius:.1f} m from the GS (safety distance {limit:g} m)"
+        for other in apps[:i]:
+            gap = math.hypot(app.x - other.x, app.y - other.y)
+            if gap < limit:
+                return (
+                    f"{other.id} and {app.id} are {gap:.1f} m apart (safety distance {limit:g} m)"
+                )
+    return None

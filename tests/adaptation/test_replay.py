@@ -48,7 +48,8 @@ def _orbit(debounce: float = 10.0) -> dict:
 
 def _adopted(run, scenario):
     """(time, configuration) of every configuration the replay adopted, the first at t = 0."""
-    times = [0.0] + [e.t_s for e in run.events if e.action in ("re-plan", "yaw repair", "relief")]
+    acted = ("re-plan", "chain repair", "yaw repair", "relief")
+    times = [0.0] + [e.t_s for e in run.events if e.action in acted]
     return list(zip(times, run.configurations, strict=True))
 
 
@@ -69,13 +70,22 @@ def test_a_yaw_only_repair_is_used_when_it_suffices():
     assert run.samples[-1].lam == pytest.approx(1.0)
 
 
-def test_a_full_replan_and_migration_when_yaws_do_not_suffice():
-    """exp1: both applications move out to 360 m; no yaw serves them: re-plan and migrate.
+def _exp1(**controller) -> dict:
+    """exp1's scenario document (its instance path made absolute), controller keys set."""
+    path = ROOT / "instances" / "scenarios" / "exp1.json"
+    document = json.loads(path.read_text())
+    document["instance"] = str((path.parent / document["instance"]).resolve())
+    document.setdefault("controller", {}).update(controller)
+    return document
 
-    The migration passes the safety check, and after it the sessions are served again.
+
+def test_a_full_replan_and_migration_when_yaws_do_not_suffice():
+    """exp1 in the paper's loop: no yaw serves the moved applications: re-plan and migrate.
+
+    Both applications move out to 360 m. The migration passes the safety check, and after it
+    the sessions are served again.
     """
-    scenario = read_scenario(ROOT / "instances" / "scenarios" / "exp1.json")
-    run = replay(scenario, "two-step")
+    run = replay(read_scenario(_exp1(chain_repair=False)), "two-step")
     replans = [e for e in run.events if e.action == "re-plan"]
     assert len(replans) == 1 and len(run.plans) == 1
     assert replans[0].relays_after > replans[0].relays_before
@@ -159,7 +169,7 @@ def test_adopted_configurations_pass_the_verifier_on_exp3():
 
 
 def test_a_relay_lost_during_a_migration_does_not_come_back():
-    """exp1 re-plans at 150 s and migrates for over a minute; R1 is lost at 200 s, mid-flight.
+    """exp1 repairs its chains at 150 s and migrates; R1 is lost at 200 s, mid-flight.
 
     R1's place in the configuration to come is empty when the migration ends, the loss is
     acted on (a re-plan), and R1's id never carries a session again before that re-plan.
@@ -169,7 +179,7 @@ def test_a_relay_lost_during_a_migration_does_not_come_back():
     document["failures"] = [{"t_s": 200, "uav": "R1"}]
     run = replay(read_scenario(document), "two-step")
     moved = run.events[0]
-    assert moved.action == "re-plan" and moved.t_s < 200 < moved.t_s + moved.makespan_s
+    assert moved.action == "chain repair" and moved.t_s < 200 < moved.t_s + moved.makespan_s
     later = [e for e in run.events if e.t_s > 200]
     assert later and "R1 lost" in later[0].trigger, [(e.t_s, e.trigger) for e in run.events]
     in_place = next(s for s in run.samples if s.t_s >= moved.t_s + moved.makespan_s)

@@ -58,12 +58,13 @@ def test_replay_writes_the_timeline_events_configurations_plans_and_picture(exp3
 def test_the_replays_migration_is_the_one_skyhaul_migrate_plans(exp3_replay, skyhaul, tmp_path):
     """On exp3, ``skyhaul migrate`` on the same pair gives the same moves, layers, makespan.
 
-    The pair is the configuration active when the loop re-planned (its applications where they
-    were then) and the one it adopted; the instance is the scenario's at that time.
+    The pair is the configuration active when the loop acted (its applications where they were
+    then) and the one it adopted (a chain repair by default; a full re-plan goes through the
+    same planner); the instance is the scenario's at that time.
     """
     _, out = exp3_replay
     events = json.loads((out / "events.json").read_text())["methods"]["two-step"]
-    replan = next(e for e in events if e["action"] == "re-plan")
+    replan = next(e for e in events if e["action"] in ("chain repair", "re-plan"))
     scenario = read_scenario(EXP3)
     instance = instance_at(scenario, replan["time_s"])
     k = replan["configuration"]

@@ -145,7 +145,7 @@ def rechain(working: Working, app: str, target: float) -> Iterator[Working]:
         tried.add(sized.lengths)
         for side in (1, -1) if delta > 0 else (1,):
             points = sized_chain_points(begin, end, sized, delta, side)
-            yield _with_tail(working, app, start, set(old_tail), points)
+            yield with_tail(working, app, start, set(old_tail), points)
 
 
 def relay_placer(trial: Working, old: set[str]) -> Callable[[np.ndarray], str]:
@@ -174,7 +174,7 @@ def yaw_chain(trial: Working, nodes: list[str], skip: frozenset[str] = frozenset
         trial.yaw[nodes[k]] = chain_yaw_between(trial.instance.relay_radios, before, here, after)
 
 
-def _with_tail(
+def with_tail(
     working: Working, app: str, junction: str, old: set[str], points: np.ndarray
 ) -> Working:
     """A trial whose relays ``old`` behind ``junction`` give way to new ones at ``points``."""
