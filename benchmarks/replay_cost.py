@@ -3,10 +3,12 @@
 A 20-application, 2-hour scenario (seeded): the applications are scattered 200-700 m from a
 3-radio GS with 10-60 Mbps demands; every application flies to a new point 50-150 m away about
 every ten minutes at 2 m/s and hovers in between. The replay runs with two-step (the default
-method) and the default controller (5 s monitoring period). The report gives the computation
-per simulated hour, its split (monitoring: the verifier at every tick; decisions: repairs,
-re-plans and migrations), and the reconfigurations made. Target (issue 14): under 60 s per
-simulated hour on this machine.
+method) twice in one run: with the paper's loop (a yaw-only repair, then a full re-plan) and
+with the default loop (a chain repair between the two, and the surplus trigger). The report
+gives, side by side, the computation per simulated hour and its split (monitoring: the
+verifier at every tick; decisions: repairs, re-plans and migrations), the reconfigurations
+made, and what the service got: relays aloft, demand delivered, sessions served in full.
+Target (issue 14): under 60 s per simulated hour on this machine.
 
 Run from the repository root::
 
@@ -15,9 +17,11 @@ Run from the repository root::
 
 from __future__ import annotations
 
+import itertools
 import math
 import sys
 import time
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
@@ -77,7 +81,7 @@ def scenario_document(seed: int = SEED) -> dict:
 
 
 def _timed(module, name: str, totals: dict[str, float]):
-    """Wrap ``module.name`` so that its wall time adds up in ``totals[name]``."""
+    """Wrap ``module.name`` so that its wall time adds up in ``totals[name]``; returns undo."""
     original = getattr(module, name)
 
     def wrapped(*args, **kwargs):
@@ -88,43 +92,101 @@ def _timed(module, name: str, totals: dict[str, float]):
             totals[name] = totals.get(name, 0.0) + time.perf_counter() - begin
 
     setattr(module, name, wrapped)
+    return lambda: setattr(module, name, original)
+
+
+LOOPS = {  # label -> controller settings on top of the defaults
+    "paper's loop (yaw repair, then a full re-plan)": {"chain_repair": False},
+    "default (yaw repair, chain repair, then a full re-plan)": {},
+}
+
+
+def _time_average(samples, value) -> float:
+    """Time-weighted mean of ``value(sample)`` over the timeline (each row holds until the next)."""
+    total = weight = 0.0
+    for here, after in itertools.pairwise(samples):
+        span = after.t_s - here.t_s
+        total += span * value(here)
+        weight += span
+    return total / weight if weight > 0 else 0.0
+
+
+def run_loop(document: dict, controller: dict) -> dict:
+    """Replay the scenario with ``controller`` settings; its cost and service figures."""
+    scenario = read_scenario({**document, "controller": controller})
+    totals: dict[str, float] = {}
+    undo = [
+        _timed(replay_module, "verify", totals),  # the monitoring at every tick
+        _timed(replay_module, "decide", totals),  # repairs, re-plans and migrations
+    ]
+    begin = time.perf_counter()
+    try:
+        run = replay_module.replay(scenario, "two-step")
+    finally:
+        for restore in undo:
+            restore()
+    seconds = time.perf_counter() - begin
+    hours = scenario.duration_s / 3600.0
+    count = Counter(e.action for e in run.events)
+    demand = _time_average(run.samples, lambda s: sum(s.demand.values()))
+    return {
+        "per_hour": seconds / hours,
+        "monitoring": totals.get("verify", 0.0) / hours,
+        "decisions": totals.get("decide", 0.0) / hours,
+        "ticks": len(run.samples),
+        "period": scenario.controller.period_s,
+        "count": count,
+        "relays": _time_average(run.samples, lambda s: s.relays_aloft),
+        "delivered": _time_average(run.samples, lambda s: s.aggregate) / demand,
+        "served": _time_average(
+            run.samples,
+            lambda s: (
+                sum(s.throughput[k] >= s.demand[k] * (1 - 1e-6) for k in s.demand) / len(s.demand)
+            ),
+        ),
+    }
 
 
 def main() -> int:
-    """Replay the scenario, print and write the cost report."""
-    scenario = read_scenario(scenario_document())
-    totals: dict[str, float] = {}
-    _timed(replay_module, "verify", totals)  # the monitoring at every tick
-    _timed(replay_module, "decide", totals)  # repairs, re-plans and migrations
-    begin = time.perf_counter()
-    run = replay_module.replay(scenario, "two-step")
-    seconds = time.perf_counter() - begin
-    hours = scenario.duration_s / 3600.0
-    acted = [e for e in run.events if e.action in ("re-plan", "yaw repair")]
-    kept = [e for e in run.events if e.action == "keep"]
-    per_hour = seconds / hours
-    verdict = "meets" if per_hour < TARGET_S_PER_HOUR else "misses"
+    """Replay the scenario with both loops, print and write the cost report."""
+    document = scenario_document()
+    results = {label: run_loop(document, settings) for label, settings in LOOPS.items()}
+    paper, ours = results.values()
     lines = [
         "# The adaptation loop's cost (20 applications, 2 simulated hours)",
         "",
         "- command: `python benchmarks/replay_cost.py`",
         f"- {provenance()}",
         f"- scenario: {APPS} applications, 3-radio GS, 10-60 Mbps, each moving every ~10 min at"
-        f" {SPEED_MPS:g} m/s (seed {SEED}); two-step; monitoring every"
-        f" {scenario.controller.period_s:g} s; {len(run.samples)} ticks",
+        f" {SPEED_MPS:g} m/s (seed {SEED}); two-step for every full re-plan; monitoring every"
+        f" {ours['period']:g} s ({ours['ticks']} timeline rows with the default loop)",
+        "- both loops replayed in this one run, one after the other",
         "",
-        "| computation | s | s per simulated hour |",
-        "|---|---|---|",
-        f"| total | {seconds:.1f} | {per_hour:.1f} |",
-        f"| monitoring (verifier every tick) | {totals.get('verify', 0):.1f} |"
-        f" {totals.get('verify', 0) / hours:.1f} |",
-        f"| decisions (repairs, re-plans, migrations) | {totals.get('decide', 0):.1f} |"
-        f" {totals.get('decide', 0) / hours:.1f} |",
+        "| loop | s per simulated hour | monitoring | decisions | full re-plans (adopted +"
+        " kept) | chain repairs | yaw repairs | relays aloft (mean) | demand delivered |"
+        " sessions served in full |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for label, r in results.items():
+        c = r["count"]
+        lines.append(
+            f"| {label} | {r['per_hour']:.1f} | {r['monitoring']:.1f} | {r['decisions']:.1f} |"
+            f" {c['re-plan']} + {c['keep']} | {c['chain repair']} | {c['yaw repair']} |"
+            f" {r['relays']:.1f} | {100 * r['delivered']:.1f} % | {100 * r['served']:.1f} % |"
+        )
+    ratio = paper["per_hour"] / ours["per_hour"]
+    verdict = "meets" if ours["per_hour"] < TARGET_S_PER_HOUR else "misses"
+    lines += [
         "",
-        f"Reconfigurations: {len(acted)} ({sum(e.action == 'yaw repair' for e in acted)} yaw"
-        f" repairs, {sum(e.action == 're-plan' for e in acted)} re-plans); re-plans that found"
-        f" nothing better: {len(kept)}. Target: under {TARGET_S_PER_HOUR:g} s per simulated"
-        f" hour; this run {verdict} it ({per_hour:.1f} s).",
+        f"Target (issue 14): under {TARGET_S_PER_HOUR:g} s of computation per simulated hour."
+        f" The default loop {verdict} it ({ours['per_hour']:.1f} s, {ratio:.1f}x less than the"
+        f" paper's loop at {paper['per_hour']:.1f} s).",
+        "",
+        "Monitoring and decisions are seconds per simulated hour too (the verifier at every"
+        " tick; repairs, re-plans and migration planning). 'Kept': a re-plan (or a surplus"
+        " re-plan) that found nothing better, or no safe migration. Demand delivered and"
+        " sessions served are time averages over the timeline (a session under repair or"
+        " re-association delivers nothing).",
         "",
     ]
     text = "\n".join(lines)
