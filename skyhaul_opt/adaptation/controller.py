@@ -328,7 +328,9 @@ def _repair(trigger, state, current, configuration, report) -> Decision:
 
 def _chain_repair(trigger, state, observation, params, sessions) -> Decision | None:
     """A chain repair reaching ``repair_lambda``, as a decision (``None``: there is none)."""
-    if not params.chain_repair or not _intact(observation):
+    if not params.chain_repair or METHODS[params.method].measures_lambda:
+        return None  # MinDrone (or a fixed budget) places no relay of its own choosing
+    if not _intact(observation):
         return None
     repaired = chain_repair(
         observation.instance,

@@ -122,3 +122,13 @@ def test_the_surplus_trigger_gives_relays_back():
     assert decide(LoopState(reference=aloft), observation, params).action == "none"
     paper = dataclasses.replace(params, chain_repair=False)
     assert decide(LoopState(reference=fewest), observation, paper).action == "none"
+
+
+def test_min_drone_gets_no_chain_repair():
+    """MinDrone places no relay: its replay never repairs a chain, and no relay flies."""
+    document = _out()
+    document["instance"]["applications"][1]["r"] = 250  # within MinDrone's direct reach
+    run = replay(read_scenario(document), "min-drone")
+    assert run.events, "A0 flies out of reach: the loop must act"
+    assert all(e.action != "chain repair" for e in run.events)
+    assert all(s.relays_aloft == 0 for s in run.samples)
