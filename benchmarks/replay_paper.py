@@ -1,10 +1,11 @@
 """Benchmark: the paper's three field experiments replayed through the adaptation loop.
 
-Runs ``skyhaul replay`` (two-step and MinDrone) on ``instances/scenarios/exp1.json``,
-``exp2.json`` and ``exp3.json`` and sets our figures beside the paper's: the aggregate throughput
-before the applications move, the aggregate restored after the reconfiguration, MinDrone's level
-over the same period, the relays, the reconfiguration's time (migration plus re-association)
-and the computation time of each replay.
+Runs the replay (two-step and MinDrone) on ``instances/scenarios/exp1.json``, ``exp2.json``
+and ``exp3.json`` and sets our figures beside the paper's, two-step in the paper's loop (a
+yaw-only repair, then a full re-plan) and in the default one (a chain repair between them):
+the aggregate throughput before the applications move, the aggregate restored after the
+reconfiguration, MinDrone's level over the same period, the relays, the reconfiguration's time
+(migration plus re-association) and the computation time of each replay.
 
 Run from the repository root::
 
@@ -13,6 +14,7 @@ Run from the repository root::
 
 from __future__ import annotations
 
+import json
 import sys
 import time
 from pathlib import Path
@@ -47,11 +49,11 @@ def _mean(samples, start: float, end: float) -> float:
     return sum(chosen) / len(chosen) if chosen else float("nan")
 
 
-def _row(name: str, scenario, runs, seconds) -> str:
+def _row(name: str, loop: str, scenario, runs, seconds) -> str:
     moved = _first_move(scenario)
     skyhaul, mindrone = runs
     end = scenario.duration_s
-    acted = [e for e in skyhaul.events if e.action in ("re-plan", "yaw repair")]
+    acted = [e for e in skyhaul.events if e.action in ("re-plan", "chain repair", "yaw repair")]
     settled = max((e.t_s + (e.makespan_s or 0.0) for e in acted), default=moved)
     settled += scenario.controller.reassociation_s
     outage = sum((e.makespan_s or 0.0) + scenario.controller.reassociation_s for e in acted)
@@ -60,28 +62,42 @@ def _row(name: str, scenario, runs, seconds) -> str:
     high = max((s.aggregate for s in mindrone.samples if s.t_s > settled), default=float("nan"))
     before, restored = _mean(skyhaul.samples, 0, moved), _mean(skyhaul.samples, settled, end)
     return (
-        f"| {name} | {before:.0f} | {restored:.0f}"
+        f"| {name} | {loop} | {before:.0f} | {restored:.0f}"
         f" | {len(acted)} ({', '.join(e.action for e in acted) or '-'}) | {relays} |"
         f" {outage:.0f} | {_mean(mindrone.samples, 0, moved):.0f} | {high:.0f} / {low:.0f} |"
         f" {seconds[0]:.1f}, {seconds[1]:.1f} | {PAPER[name]} |"
     )
 
 
+LOOPS = {  # label -> (controller settings on top of the scenario's, folder suffix)
+    "paper's": ({"chain_repair": False}, "-paper-loop"),
+    "default": ({}, ""),
+}
+
+
+def _timed_replay(scenario, method: str):
+    begin = time.perf_counter()
+    run = replay(scenario, method)
+    return run, time.perf_counter() - begin
+
+
 def main() -> int:
-    """Replay each scenario with two-step and MinDrone, print and write the report."""
+    """Replay each scenario with two-step (both loops) and MinDrone; print, write the report."""
     rows = []
     for name in SCENARIOS:
-        scenario = read_scenario(ROOT / "instances" / "scenarios" / f"{name}.json")
-        runs, seconds = [], []
-        for method in ("two-step", "min-drone"):
-            begin = time.perf_counter()
-            runs.append(replay(scenario, method))
-            seconds.append(time.perf_counter() - begin)
-        write_replay(runs, OUT / name)
-        rows.append(_row(name, scenario, runs, seconds))
-        print(rows[-1], flush=True)
+        path = ROOT / "instances" / "scenarios" / f"{name}.json"
+        mindrone, mindrone_s = _timed_replay(read_scenario(path), "min-drone")
+        for loop, (settings, suffix) in LOOPS.items():
+            document = json.loads(path.read_text())
+            document["instance"] = str((path.parent / document["instance"]).resolve())
+            document["controller"] = {**document.get("controller", {}), **settings}
+            scenario = read_scenario(document)
+            skyhaul, skyhaul_s = _timed_replay(scenario, "two-step")
+            write_replay([skyhaul, mindrone], OUT / f"{name}{suffix}")
+            rows.append(_row(name, loop, scenario, (skyhaul, mindrone), (skyhaul_s, mindrone_s)))
+            print(rows[-1], flush=True)
     lines = [
-        "# The paper's field experiments, replayed (two-step and MinDrone)",
+        "# The paper's field experiments, replayed (two-step in two loops, and MinDrone)",
         "",
         "- command: `python benchmarks/replay_paper.py`",
         f"- {provenance()}",
@@ -91,10 +107,14 @@ def main() -> int:
         "- each replay's files (timeline.csv, events.json, configurations, plans,"
         " timeline.png) are in `benchmarks/results/replay/<scenario>/`",
         "",
-        "| scenario | two-step before | two-step restored | reconfigurations | relays |"
+        "- two-step runs in two loops: the paper's (a yaw-only repair, then a full re-plan) and"
+        " the default (a chain repair between them; docs/adaptation.md); the paper-loop replays'"
+        " files are in `<scenario>-paper-loop/`",
+        "",
+        "| scenario | loop | two-step before | two-step restored | reconfigurations | relays |"
         " outage s | MinDrone before | MinDrone after (high / low) | compute s (two-step,"
         " MinDrone) | paper |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
         *rows,
         "",
         'Why we differ from the paper: see docs/adaptation.md ("The paper\'s experiments").',
