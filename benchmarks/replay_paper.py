@@ -89,7 +89,8 @@ def main() -> int:
         mindrone, mindrone_s = _timed_replay(read_scenario(path), "min-drone")
         for loop, (settings, suffix) in LOOPS.items():
             document = json.loads(path.read_text())
-            document["instance"] = str((path.parent / document["instance"]).resolve())
+            if isinstance(document["instance"], str):  # a path relative to the scenario file
+                document["instance"] = str((path.parent / document["instance"]).resolve())
             document["controller"] = {**document.get("controller", {}), **settings}
             scenario = read_scenario(document)
             skyhaul, skyhaul_s = _timed_replay(scenario, "two-step")
