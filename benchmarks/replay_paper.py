@@ -83,6 +83,7 @@ def _timed_replay(scenario, method: str):
 
 def main() -> int:
     """Replay each scenario with two-step (both loops) and MinDrone; print, write the report."""
+    origin = provenance()  # before the replays' files make the tree differ from the commit
     rows = []
     for name in SCENARIOS:
         path = ROOT / "instances" / "scenarios" / f"{name}.json"
@@ -101,7 +102,7 @@ def main() -> int:
         "# The paper's field experiments, replayed (two-step in two loops, and MinDrone)",
         "",
         "- command: `python benchmarks/replay_paper.py`",
-        f"- {provenance()}",
+        f"- {origin}",
         "- aggregate throughput in Mbps: *before* is the mean until the applications start"
         " moving, *restored* the mean after the last reconfiguration and its re-association;"
         " MinDrone's *after* is its highest / lowest aggregate once the applications moved",
