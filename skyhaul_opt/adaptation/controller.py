@@ -94,6 +94,9 @@ class LoopState:
         The relay count the surplus trigger measures from: that of the last full re-plan (or
         of the configuration first observed, or the count a consolidating re-plan could not
         improve on). ``None`` until the first observation.
+    surplus_s
+        When a surplus re-plan last could not run or had no safe migration (retried after
+        ``RETRY_S``).
     """
 
     below_since: float | None = None
@@ -103,6 +106,7 @@ class LoopState:
     relief_s: float | None = None
     refusals: int = 0
     reference: int | None = None
+    surplus_s: float | None = None
 
 
 @dataclass(frozen=True)
@@ -289,36 +293,39 @@ def _relief(state: LoopState, observation: Observation, params: ControllerParams
 def _surplus(state: LoopState, observation: Observation, params: ControllerParams):
     """Trigger (d), beyond the paper: more relays aloft than a full re-plan would need.
 
-    Chain repairs add relays; when the relays aloft exceed ``state.reference`` by more than
-    ``params.surplus`` (a share of it) and by at least ``MIN_SURPLUS``, a full re-plan runs
-    and is adopted when it needs fewer relays at no lower ``lambda``. Otherwise the count
-    aloft becomes the reference, so the next attempt waits for that much more growth.
+    Chain repairs add relays; when every session is at or above ``Th_a`` (nothing else to do)
+    and the relays aloft exceed ``state.reference`` by more than ``params.surplus`` (a share of
+    it) and by at least ``MIN_SURPLUS``, a full re-plan runs and is adopted when it needs fewer
+    relays at no lower ``lambda``. When it needs as many, the count aloft becomes the
+    reference, so the next attempt waits for that much more growth; when it could not run or
+    had no safe migration, it is tried again after ``RETRY_S``.
     """
     relays = len(observation.configuration.relays)
     reference = state.reference
     if not params.chain_repair or reference is None:
         return None  # without chain repairs, only full re-plans change the relay count
+    if state.below_since is not None or state.immediate:
+        return None  # a session needs attention first: the other triggers handle it
+    if state.surplus_s is not None and observation.t_s < state.surplus_s + RETRY_S - 1e-9:
+        return None
     extra = relays - reference
     if extra < MIN_SURPLUS or extra <= params.surplus * reference + 1e-9:
         return None
     trigger = f"{relays} relays aloft, {reference} after the last full re-plan"
     replanned = full_replan(observation, params)
-    if isinstance(replanned, tuple):
-        configuration, report, plan = replanned
-        fewer = len(configuration.relays) < relays
-        if fewer and report.lam >= observation.report.lam - LAMBDA_SLACK:
-            note = (
-                f"{params.method}: {relays} -> {len(configuration.relays)} relays, lambda"
-                f" {observation.report.lam:.3f} -> {report.lam:.3f}; migration"
-                f" {plan.makespan:.0f} s"
-            )
-            cleared = LoopState(reference=len(configuration.relays))
-            return Decision("re-plan", trigger, cleared, configuration, report, plan, note)
-        why = f"{params.method} needs {len(configuration.relays)} relays at lambda {report.lam:.3f}"
-    else:
-        why = replanned
-    kept = dataclasses.replace(state, reference=relays)
-    return Decision("keep", trigger, kept, note=why)
+    if not isinstance(replanned, tuple):
+        later = dataclasses.replace(state, surplus_s=observation.t_s)
+        return Decision("keep", trigger, later, note=replanned)
+    configuration, report, plan = replanned
+    if len(configuration.relays) < relays and report.lam >= observation.report.lam - LAMBDA_SLACK:
+        note = (
+            f"{params.method}: {relays} -> {len(configuration.relays)} relays, lambda"
+            f" {observation.report.lam:.3f} -> {report.lam:.3f}; migration {plan.makespan:.0f} s"
+        )
+        cleared = LoopState(relief_s=state.relief_s, reference=len(configuration.relays))
+        return Decision("re-plan", trigger, cleared, configuration, report, plan, note)
+    why = f"{params.method} needs {len(configuration.relays)} relays at lambda {report.lam:.3f}"
+    return Decision("keep", trigger, dataclasses.replace(state, reference=relays), note=why)
 
 
 def _repair(trigger, state, current, configuration, report) -> Decision:
@@ -330,7 +337,7 @@ def _chain_repair(trigger, state, observation, params, sessions) -> Decision | N
     """A chain repair reaching ``repair_lambda``, as a decision (``None``: there is none)."""
     if not params.chain_repair or METHODS[params.method].measures_lambda:
         return None  # MinDrone (or a fixed budget) places no relay of its own choosing
-    if not _intact(observation):
+    if not _intact(observation) or crowding(observation.instance) is not None:
         return None
     repaired = chain_repair(
         observation.instance,
@@ -346,7 +353,7 @@ def _chain_repair(trigger, state, observation, params, sessions) -> Decision | N
         f"chain repair: lambda {observation.report.lam:.3f} -> {report.lam:.3f} with"
         f" {len(configuration.relays)} relays; migration {plan.makespan:.0f} s"
     )
-    cleared = LoopState(reference=state.reference)
+    cleared = LoopState(relief_s=state.relief_s, reference=state.reference)
     return Decision("chain repair", trigger, cleared, configuration, report, plan, note)
 
 
@@ -389,7 +396,7 @@ def decide(state: LoopState, observation: Observation, params: ControllerParams)
             return surplus
         action = "wait" if waiting.below_since is not None else "none"
         return Decision(action, None, waiting)
-    cleared = LoopState(reference=state.reference)
+    cleared = LoopState(relief_s=state.relief_s, reference=state.reference)
     current = observation.report.lam
     repaired = None
     if not state.immediate:  # trigger (a): a yaw-only repair first
@@ -412,7 +419,7 @@ def decide(state: LoopState, observation: Observation, params: ControllerParams)
                 f"{params.method}: lambda {current:.3f} -> {report.lam:.3f} with"
                 f" {len(configuration.relays)} relays; migration {plan.makespan:.0f} s"
             )
-            cleared = LoopState(reference=len(configuration.relays))
+            cleared = LoopState(relief_s=state.relief_s, reference=len(configuration.relays))
             return Decision("re-plan", trigger, cleared, configuration, report, plan, note)
         why = f"{params.method} finds lambda {report.lam:.3f}, not above {current:.3f}"
         pending: tuple[str, ...] = ()

@@ -143,6 +143,7 @@ def plan_moves(
     new: Configuration,
     depot: tuple[float, float] = (0.0, 0.0),
     method: str = "threshold",
+    keep: frozenset[str] = frozenset(),
 ) -> MovePlan:
     """Match old relays to new positions and list every vehicle's move.
 
@@ -159,10 +160,22 @@ def plan_moves(
         Ground point that extra relays launch from or return to.
     method
         ``"threshold"`` (fast) or ``"paper"`` for the bottleneck pass.
+    keep
+        Relay ids of both configurations, at the same place in both, that stay matched to
+        themselves (a local repair keeps them; M2BM alone may swap a relay that need not
+        move for a shorter bottleneck). Only the other relays are matched.
+
+    Raises
+    ------
+    InputError
+        A kept relay that is missing from either configuration or not at the same place.
     """
     _check_apps(old, new)
     old_relays = list(old.relays) if old is not None else []
     new_relays = list(new.relays)
+    stay = _kept(old_relays, new_relays, keep)
+    old_relays = [r for r in old_relays if r.id not in keep]
+    new_relays = [r for r in new_relays if r.id not in keep]
     launches = max(0, len(new_relays) - len(old_relays))
     returns = max(0, len(old_relays) - len(new_relays))
     launch_apps = old is None
@@ -213,6 +226,7 @@ def plan_moves(
                 to_id=end_pose.id if end_pose else None,
             )
         )
+    moves += stay
     old_apps = {a.id: a for a in old.applications} if old is not None else {}
     for k, app in enumerate(new.applications):
         before = old_apps.get(app.id)
@@ -245,6 +259,24 @@ def plan_moves(
         )
     )
     return MovePlan(moves, matching, method)
+
+
+def _kept(old: list[NodePose], new: list[NodePose], keep: frozenset[str]) -> list[Move]:
+    """The moves of relays that stay (their yaw may change)."""
+    before, after = {r.id: r for r in old}, {r.id: r for r in new}
+    moves = []
+    for rid in sorted(keep):
+        start, end = before.get(rid), after.get(rid)
+        if start is None or end is None or math.dist((start.x, start.y), (end.x, end.y)) > 1e-9:
+            raise InputError(
+                "<argument>", "keep", f"relay {rid} is not at one place in both configurations"
+            )
+        position = (start.x, start.y)
+        moves.append(
+            Move(rid, "relay", position, position, yaw_start=start.yaw, yaw_end=end.yaw,
+                 from_id=rid, to_id=rid)
+        )
+    return moves
 
 
 def relief_moves(

@@ -12,8 +12,10 @@ from pathlib import Path
 
 import pytest
 
+from skyhaul_opt.adaptation import controller
 from skyhaul_opt.adaptation.chain_repair import chain_repair
 from skyhaul_opt.adaptation.controller import LoopState, Observation, decide
+from skyhaul_opt.adaptation.outage import migration_outage
 from skyhaul_opt.adaptation.params import ControllerParams
 from skyhaul_opt.adaptation.read import read_scenario
 from skyhaul_opt.adaptation.replay import replay
@@ -59,7 +61,8 @@ def test_a_moved_application_gets_a_new_chain_and_the_others_stay_in_place():
     """A0 out of reach: a chain repair (no full re-plan) gives it a relay; A1's relay stays.
 
     The only relay that flies is the one launched for A0; A1's relay is matched to itself (a
-    zero-length move); the repaired configuration serves both sessions in full.
+    zero-length move), and A1 delivers its demand at every moment (nothing on its path turns);
+    the repaired configuration serves both sessions in full.
     """
     run = replay(read_scenario(_out()), "two-step")
     assert [e.action for e in run.events] == ["chain repair"], [e.note for e in run.events]
@@ -70,7 +73,38 @@ def test_a_moved_application_gets_a_new_chain_and_the_others_stay_in_place():
     a1_before = {_xy(before, n) for n in before.path("A1") if n.startswith("R")}
     a1_after = {_xy(after, n) for n in after.path("A1") if n.startswith("R")}
     assert a1_before == a1_after
+    assert all(sample.throughput["A1"] >= 300.0 - 1e-6 for sample in run.samples)
     assert run.samples[-1].lam == pytest.approx(1.0)
+
+
+def test_a_relay_the_repair_keeps_is_not_swapped_for_a_shorter_bottleneck():
+    """A0 flies to A1's side; M2BM alone would send A0's old relay to A1's relay's place.
+
+    With the kept relays matched to themselves, A1's relay does not move and only A0's
+    sessions are cut off during the migration.
+    """
+    instance = copy.deepcopy(TWO_APPS)
+    instance["applications"][0].update(r=450, demand_mbps=100)
+    instance["applications"][1].update(demand_mbps=100)
+    document = {
+        "name": "swap",
+        "instance": instance,
+        "duration_s": 1000,
+        "tracks": {"A0": [_point(0, 450, 90), _point(900, 600, 275)]},
+    }
+    scenario = read_scenario(document)
+    start = solve(instance_at(scenario, 0.0), "two-step").configuration
+    now = instance_at(scenario, 900.0)
+    current = with_applications_at(start, now)
+    repaired = chain_repair(now, current, ["A0"], 1.0, 1.0)
+    assert repaired is not None
+    configuration, report, plan = repaired
+    assert report.feasible and report.lam == pytest.approx(1.0)
+    a1_relays = [n for n in current.path("A1") if n.startswith("R")]
+    assert a1_relays and a1_relays == [n for n in configuration.path("A1") if n.startswith("R")]
+    kept = {m.from_id: m for m in plan.moves.relay_moves if m.from_id in a1_relays}
+    assert all(m.to_id == m.from_id and m.length == 0.0 for m in kept.values())
+    assert migration_outage(current, configuration, plan) == {"A0"}
 
 
 def test_without_chain_repair_the_loop_re_plans_in_full():
@@ -122,6 +156,45 @@ def test_the_surplus_trigger_gives_relays_back():
     assert decide(LoopState(reference=aloft), observation, params).action == "none"
     paper = dataclasses.replace(params, chain_repair=False)
     assert decide(LoopState(reference=fewest), observation, paper).action == "none"
+
+
+def test_the_surplus_trigger_waits_while_a_session_is_under_th_a():
+    """A session under Th_a, still inside its debounce: no surplus re-plan (no bypass)."""
+    observation, fewest = _surplus_observation()
+    heavy = observation.instance.applications[0]
+    applications = (
+        dataclasses.replace(heavy, demand=heavy.demand * 3),
+        *observation.instance.applications[1:],
+    )
+    instance = dataclasses.replace(observation.instance, applications=applications)
+    report = verify(instance, observation.configuration, target=0.0)
+    assert min(s.satisfaction for s in report.sessions) < 0.75  # the premise
+    loaded = dataclasses.replace(observation, instance=instance, report=report)
+    decision = decide(LoopState(reference=fewest), loaded, ControllerParams())
+    assert decision.action == "wait"
+
+
+def test_a_refused_surplus_re_plan_is_retried_later(monkeypatch):
+    """No safe migration for the surplus re-plan: kept, and tried again after the retry time.
+
+    The reference stays: a refusal says nothing about what a re-plan would need.
+    """
+    observation, fewest = _surplus_observation()
+    calls = []
+
+    def refuse(observation, params):
+        calls.append(observation.t_s)
+        return "no safe migration: (test)"
+
+    monkeypatch.setattr(controller, "full_replan", refuse)
+    params = ControllerParams()
+    first = decide(LoopState(reference=fewest), observation, params)
+    assert first.action == "keep" and first.state.reference == fewest
+    soon = dataclasses.replace(observation, t_s=30.0)
+    assert decide(first.state, soon, params).action == "none"
+    later = dataclasses.replace(observation, t_s=controller.RETRY_S + 1.0)
+    assert decide(first.state, later, params).action == "keep"
+    assert calls == [0.0, controller.RETRY_S + 1.0]
 
 
 def test_min_drone_gets_no_chain_repair():

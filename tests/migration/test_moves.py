@@ -164,3 +164,27 @@ def test_a_launched_relay_is_never_named_like_an_application(paper_instances):
     vehicles = [m.vehicle for m in plan_moves(instance, old, new).moves]
     assert len(vehicles) == len(set(vehicles))
     assert "new-new-R1" in vehicles and vehicles.count("new-R1") == 1
+
+
+def test_kept_relays_stay_matched_to_themselves(paper_instances):
+    """``keep``: R1 stays although M2BM alone would swap it for a shorter bottleneck.
+
+    R1 stands halfway between old R2 and new R3: without ``keep``, M2BM sends R1 to R3's place
+    and R2 to R1's (two 200 m flights instead of one of 400 m). With ``keep={"R1"}`` only R2 is
+    matched (to R3); a kept relay that is not at one place in both is refused.
+    """
+    instance = paper_instances["exp3-after"]
+    old = configuration([(0, 300), (-200, 300)])
+    new = Configuration(
+        default_ground_station(),
+        (NodePose("R1", 0, 300), NodePose("R3", 200, 300)),
+        (),
+        {},
+    )
+    free = {m.from_id: m.to_id for m in plan_moves(instance, old, new).relay_moves}
+    assert free["R1"] == "R3"  # the premise: M2BM alone swaps
+    kept = plan_moves(instance, old, new, keep=frozenset({"R1"})).relay_moves
+    assert {(m.from_id, m.to_id) for m in kept} == {("R1", "R1"), ("R2", "R3")}
+    assert next(m for m in kept if m.from_id == "R1").length == 0.0
+    with pytest.raises(InputError, match="relay R2 is not at one place"):
+        plan_moves(instance, old, new, keep=frozenset({"R2"}))
