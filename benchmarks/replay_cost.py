@@ -128,6 +128,13 @@ def run_loop(document: dict, controller: dict) -> dict:
     seconds = time.perf_counter() - begin
     hours = scenario.duration_s / 3600.0
     count = Counter(e.action for e in run.events)
+    count["surplus"] = sum(
+        e.action == "re-plan" and "relays aloft" in e.trigger for e in run.events
+    )
+    count["nothing better"] = sum(
+        e.action == "keep" and e.note.startswith("two-step ") for e in run.events
+    )
+    count["refused"] = count["keep"] - count["nothing better"]
     demand = _time_average(run.samples, lambda s: sum(s.demand.values()))
     return {
         "per_hour": seconds / hours,
@@ -162,16 +169,17 @@ def main() -> int:
         f" {ours['period']:g} s ({ours['ticks']} timeline rows with the default loop)",
         "- both loops replayed in this one run, one after the other",
         "",
-        "| loop | s per simulated hour | monitoring | decisions | full re-plans (adopted +"
-        " kept) | chain repairs | yaw repairs | relays aloft (mean) | demand delivered |"
-        " sessions served in full |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| loop | s per simulated hour | monitoring | decisions | full re-plans adopted (for"
+        " a surplus) | re-plans that found nothing better | refusals | chain repairs | yaw"
+        " repairs | relays aloft (mean) | demand delivered | sessions served in full |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for label, r in results.items():
         c = r["count"]
         lines.append(
             f"| {label} | {r['per_hour']:.1f} | {r['monitoring']:.1f} | {r['decisions']:.1f} |"
-            f" {c['re-plan']} + {c['keep']} | {c['chain repair']} | {c['yaw repair']} |"
+            f" {c['re-plan']} ({c['surplus']}) | {c['nothing better']} | {c['refused']} |"
+            f" {c['chain repair']} | {c['yaw repair']} |"
             f" {r['relays']:.1f} | {100 * r['delivered']:.1f} % | {100 * r['served']:.1f} % |"
         )
     ratio = paper["per_hour"] / ours["per_hour"]
@@ -183,8 +191,9 @@ def main() -> int:
         f" paper's loop at {paper['per_hour']:.1f} s).",
         "",
         "Monitoring and decisions are seconds per simulated hour too (the verifier at every"
-        " tick; repairs, re-plans and migration planning). 'Kept': a re-plan (or a surplus"
-        " re-plan) that found nothing better, or no safe migration. Demand delivered and"
+        " tick; repairs, re-plans and migration planning). Refusals: no re-plan ran or it had"
+        " no safe migration (e.g. two applications closer than the safety distance, a relay"
+        " in an application's way). Demand delivered and"
         " sessions served are time averages over the timeline (a session under repair or"
         " re-association delivers nothing).",
         "",
