@@ -14,7 +14,13 @@ from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.migration import read_plan
 from skyhaul_opt.missions import Home, MissionOptions, export_missions, parse_utc, write_export
-from skyhaul_opt.missions.build import MIN_MARGIN_S
+from skyhaul_opt.missions.autopilot import read_vehicle_params
+from skyhaul_opt.missions.build import (
+    DEFAULT_MAX_START_SKEW_S,
+    MIN_LEAD_S,
+    MIN_MARGIN_S,
+    check_lead,
+)
 from skyhaul_opt.missions.export import MIN_FENCE_MARGIN_M
 from skyhaul_opt.missions.write import check_export_folder
 
@@ -40,17 +46,36 @@ def register(commands: argparse._SubParsersAction) -> None:
     parser.add_argument("--out", required=True, help="directory to write (created if missing)")
     parser.add_argument(
         "--sync",
-        choices=("utc", "hold"),
-        help="phase barriers: NAV_DELAY to UTC times (ArduPilot) or computed hold times"
-        " (default: utc when --start-utc is given for ArduPilot, else hold)",
+        choices=("hold", "utc"),
+        default="hold",
+        help="phase barriers: computed hold times (default) or NAV_DELAY to UTC times"
+        " (ArduPilot only, with --start-utc; see the manifest's checklist)",
     )
-    parser.add_argument("--start-utc", help="UTC start of the migration, e.g. 2026-12-14T10:00:00Z")
+    parser.add_argument(
+        "--start-utc",
+        help="UTC start of the migration with --sync utc, e.g. 2026-12-14T10:00:00Z, at least"
+        f" {MIN_LEAD_S:g} s from now",
+    )
     parser.add_argument(
         "--margin",
         type=real(MIN_MARGIN_S, MAX_MARGIN_S),
-        default=5.0,
         metavar="S",
-        help=f"slack added to every phase (s, {MIN_MARGIN_S:g} to {MAX_MARGIN_S:g}; default 5)",
+        help=f"slack added to every phase (s, {MIN_MARGIN_S:g} to {MAX_MARGIN_S:g}; default:"
+        " the least that covers --max-start-skew and the vehicles' speeds)",
+    )
+    parser.add_argument(
+        "--vehicle-params",
+        metavar="FILE",
+        help="the vehicles' parameters (.parm, .params or JSON) to fly the files by (default:"
+        " the firmware's defaults)",
+    )
+    parser.add_argument(
+        "--max-start-skew",
+        type=real(0.0, 600.0),
+        default=DEFAULT_MAX_START_SKEW_S,
+        metavar="S",
+        help="the files must stay safe with any vehicle starting up to this late (s, default"
+        f" {DEFAULT_MAX_START_SKEW_S:g})",
     )
     parser.add_argument(
         "--home",
@@ -67,7 +92,15 @@ def register(commands: argparse._SubParsersAction) -> None:
         help=f"geofence margin (m, at least {MIN_FENCE_MARGIN_M:g}; default 30)",
     )
     # the names export_missions and MissionOptions give these options in their errors
-    library = {"homes": "--home", "margin_s": "--margin", "fence_margin_m": "--fence-margin"}
+    library = {
+        "homes": "--home",
+        "margin_s": "--margin",
+        "fence_margin_m": "--fence-margin",
+        "model": "--vehicle-params",
+        "max_start_skew_s": "--max-start-skew",
+        "start_utc": "--start-utc",
+        "sync": "--sync",
+    }
     parser.set_defaults(run=run, library_flags=library)
 
 
@@ -98,15 +131,22 @@ def run(args: argparse.Namespace) -> int:
     instance = read_instance(args.instance)
     plan = read_plan(args.plan)
     start = parse_utc(args.start_utc) if args.start_utc else None
-    sync: Sync = args.sync or (
-        "utc" if start is not None and args.firmware == "ardupilot" else "hold"
-    )
+    sync: Sync = args.sync
+    if sync == "hold" and start is not None:
+        raise InputError("<argument>", "--start-utc", "is for --sync utc; hold sync has no clock")
+    if sync == "utc" and start is not None:
+        check_lead(start, dt.datetime.now(dt.UTC))
+    model = None
+    if args.vehicle_params:
+        model = read_vehicle_params(args.vehicle_params, args.firmware)
     options = MissionOptions(
         firmware=args.firmware,
         sync=sync,
         start_utc=start,
         margin_s=args.margin,
         homes=dict(_home(h) for h in args.home),
+        model=model,
+        max_start_skew_s=args.max_start_skew,
     )
     export = export_missions(instance, plan, args.file_format, options, args.fence_margin)
     paths = write_export(export, args.out)
@@ -123,7 +163,11 @@ def run(args: argparse.Namespace) -> int:
             )
     sync_info = export.manifest["sync"]
     print(f"vehicles    {len(export.missions)} ({args.firmware}, .{args.file_format})")
-    print(f"sync        {sync} (margin {args.margin:g} s per phase)")
+    print(f"sync        {sync} (margin {sync_info['margin_s']:g} s per phase)")
+    print(
+        f"flown at    {export.manifest['flown_at']['vehicle']}, the plan's speeds, starts"
+        f" up to {args.max_start_skew:g} s late: separation kept"
+    )
     for barrier in sync_info["barriers"]:
         at = f" = {barrier['utc']}" if barrier["utc"] else ""
         print(f"barrier     {barrier['name']}: t + {barrier['at_s']:.0f} s{at}")

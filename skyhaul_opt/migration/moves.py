@@ -273,8 +273,16 @@ def _kept(old: list[NodePose], new: list[NodePose], keep: frozenset[str]) -> lis
             )
         position = (start.x, start.y)
         moves.append(
-            Move(rid, "relay", position, position, yaw_start=start.yaw, yaw_end=end.yaw,
-                 from_id=rid, to_id=rid)
+            Move(
+                rid,
+                "relay",
+                position,
+                position,
+                yaw_start=start.yaw,
+                yaw_end=end.yaw,
+                from_id=rid,
+                to_id=rid,
+            )
         )
     return moves
 

@@ -3,8 +3,9 @@
 Every vehicle flies the same template::
 
     TAKEOFF (climbs where it stands; a no-op for a vehicle already at operating altitude)
-    DO_CHANGE_SPEED (the plan's horizontal speed)
-    [NAV_DELAY to the start barrier]
+    DO_CHANGE_SPEED the plan's horizontal speed
+    DO_CHANGE_SPEED climb, DO_CHANGE_SPEED descent (ArduCopter only: PX4 would read them as
+      horizontal speeds; its vertical speeds are the vehicle's MPC_Z_V_AUTO_UP/DN)
     WAYPOINT start x, y at the layer altitude, hold          -- phase 1, vertical
     [NAV_DELAY to barrier 1]
     WAYPOINT target x, y at the layer altitude, hold         -- phase 2, horizontal
@@ -15,18 +16,24 @@ Every vehicle flies the same template::
     CONDITION_YAW new heading (ArduPilot only)               -- phase 4, yaw
     LOITER_UNLIM target x, y at operating altitude, p4 = new heading
 
+PX4 waypoints carry an acceptance radius of ``PX4_ACCEPTANCE_M`` in ``param2`` (without it
+PX4 counts a waypoint reached 10 m out, ``NAV_ACC_RAD``, and starts its hold early).
+
 Synchronization between vehicles is one of:
 
+- ``hold`` (the default): no NAV_DELAY; each waypoint's hold time is computed from the
+  vehicle's own durations as its firmware flies the file (:func:`expected_durations`, at the
+  firmware's defaults or the given parameters), so that with every mission started at the same
+  moment each vehicle leaves a waypoint at the phase's barrier;
 - ``utc`` (ArduPilot only): the bracketed NAV_DELAY items, ``p1 = -1`` and ``p2..p4`` the UTC
-  hour, minute and second of each barrier: a real barrier, each vehicle waits for the clock;
-- ``hold``: no NAV_DELAY; each waypoint's hold time is what the plan computes from the vehicle's
-  own climb and flight times, so that with every mission started at the same moment each
-  vehicle leaves a waypoint when the phase's slowest vehicle is due there.
+  hour, minute and second of each barrier: a real barrier, each vehicle waits for the clock.
+  There is no barrier at the mission's start: a vehicle whose mission starts a second after
+  it would wait until the same time the next day (ArduPilot issue 8226).
 
-Barrier ``k`` (``k = 1, 2, 3``) is the plan's phase end ``t_k`` plus ``k`` margins, rounded up to
-whole seconds: a vehicle slower than planned by up to the margin per phase still arrives in
-time. Hold times are whole seconds (ArduPilot stores ``p1`` as an integer) rounded down, so a
-vehicle leaves at most 1 s before its barrier; the margin is at least 2 s to cover that.
+Barrier ``k`` (``k = 1, 2, 3``) is barrier ``k - 1`` plus the phase's length (the plan's, or the
+longest a vehicle needs at its firmware's speeds) plus a margin, rounded up to whole seconds.
+Hold times are whole seconds (ArduPilot stores ``p1`` as an integer) rounded down, so a vehicle
+leaves at most 1 s before its barrier; the margin is at least 2 s to cover that.
 """
 
 from __future__ import annotations
@@ -40,6 +47,8 @@ from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.migration.plan import YAW_RATE_DEG_S
 from skyhaul_opt.migration.plan_file import PlanFile, VehicleSpec
+from skyhaul_opt.missions.autopilot import DEFAULTS, AutopilotModel
+from skyhaul_opt.missions.flight import reach_times
 from skyhaul_opt.missions.geodesy import LocalFrame
 from skyhaul_opt.missions.items import (
     CONDITION_YAW,
@@ -49,8 +58,11 @@ from skyhaul_opt.missions.items import (
     NAV_DELAY,
     NAV_LAND,
     NAV_LOITER_UNLIM,
+    NAV_RALLY_POINT,
     NAV_TAKEOFF,
     NAV_WAYPOINT,
+    SPEED_TYPE_CLIMB,
+    SPEED_TYPE_DESCENT,
     SPEED_TYPE_GROUND,
     MissionItem,
     compass_heading,
@@ -61,6 +73,9 @@ Firmware = Literal["ardupilot", "px4"]
 Sync = Literal["utc", "hold"]
 MIN_MARGIN_S = 2.0
 TIME_TOLERANCE_S = 1e-6
+DEFAULT_MAX_START_SKEW_S = 5.0
+MIN_LEAD_S = 120.0  # UTC sync: the least time from export to the start
+PX4_ACCEPTANCE_M = 2.0  # written into every PX4 waypoint (NAV_ACC_RAD's 10 m cuts phases short)
 
 
 @dataclass(frozen=True)
@@ -91,17 +106,46 @@ class VehicleMission:
     home_local: tuple[float, float]
     items: list[MissionItem]
     departures_s: list[float] = field(default_factory=list)
+    rally: MissionItem | None = None  # where a failsafe return goes (its own slot and layer)
 
 
 @dataclass(frozen=True)
 class MissionOptions:
-    """How to turn a plan into missions."""
+    """How to turn a plan into missions.
+
+    Attributes
+    ----------
+    firmware
+        ``"ardupilot"`` (ArduCopter) or ``"px4"``.
+    sync
+        ``"hold"`` (default: computed hold times) or ``"utc"`` (ArduPilot ``NAV_DELAY`` to UTC
+        times; needs ``start_utc``).
+    start_utc
+        The UTC time of the plan's t = 0 (``sync="utc"``).
+    margin_s
+        Slack added to every phase (s); ``None``: the smallest that covers the start skew and
+        the difference between the plan's speeds and the vehicle's (see :func:`auto_margin`).
+    homes
+        Vehicles whose home is not the GS take-off point or their depot slot.
+    model
+        How the vehicles fly (:mod:`.autopilot`): ``None`` for the firmware's defaults, or
+        the model of the user's parameter file.
+    max_start_skew_s
+        The export checks every vehicle starting up to this late against the others.
+    """
 
     firmware: Firmware = "ardupilot"
     sync: Sync = "hold"
     start_utc: dt.datetime | None = None
-    margin_s: float = 5.0
+    margin_s: float | None = None
     homes: dict[str, Home] = field(default_factory=dict)
+    model: AutopilotModel | None = None
+    max_start_skew_s: float = DEFAULT_MAX_START_SKEW_S
+
+    @property
+    def vehicle_model(self) -> AutopilotModel:
+        """The model the vehicles fly by: the given one, or the firmware's defaults."""
+        return self.model if self.model is not None else DEFAULTS[self.firmware]
 
     def check(self) -> None:
         """Refuse combinations the autopilots cannot fly."""
@@ -111,27 +155,48 @@ class MissionOptions:
             )
         if self.sync == "utc" and self.start_utc is None:
             raise InputError("<argument>", "start_utc", "sync='utc' needs the start time")
-        if not (math.isfinite(self.margin_s) and self.margin_s >= MIN_MARGIN_S):
+        if self.model is not None and self.model.firmware != self.firmware:
+            raise InputError(
+                "<argument>",
+                "model",
+                f"is a {self.model.firmware} model, the export is for {self.firmware}",
+            )
+        if self.margin_s is not None and not (
+            math.isfinite(self.margin_s) and self.margin_s >= MIN_MARGIN_S
+        ):
             raise InputError(
                 "<argument>",
                 "margin_s",
                 f"must be at least {MIN_MARGIN_S:g} s (holds are whole seconds), got"
                 f" {self.margin_s:g}",
             )
+        if not (math.isfinite(self.max_start_skew_s) and 0 <= self.max_start_skew_s <= 600):
+            raise InputError(
+                "<argument>",
+                "max_start_skew_s",
+                f"must lie in [0, 600] s, got {self.max_start_skew_s:g}",
+            )
 
 
-def barriers(plan: PlanFile, options: MissionOptions) -> list[Barrier]:
-    """The start barrier and the ends of the three movement phases, with margins."""
+def barriers(
+    plan: PlanFile, margin_s: float, start_utc: dt.datetime | None, lengths: list[float]
+) -> list[Barrier]:
+    """The start and the ends of the three movement phases, each with its margin.
+
+    ``lengths`` are the phases' durations the vehicles need (at least the plan's): barrier
+    ``k`` is barrier ``k - 1`` plus phase ``k``'s length plus the margin, rounded up to a
+    whole second.
+    """
     if len(plan.phases) != 4:
         raise InputError(plan.instance, "phases", f"expected 4 phases, got {len(plan.phases)}")
     out = [Barrier("start", 0.0)]
-    for k, phase in enumerate(plan.phases[:3], start=1):
-        out.append(Barrier(phase.name, float(math.ceil(phase.end_s + k * options.margin_s))))
-    if options.start_utc is not None:
-        start = options.start_utc.replace(microsecond=0)
-        if start < options.start_utc:
+    for phase, length in zip(plan.phases[:3], lengths, strict=True):
+        out.append(Barrier(phase.name, float(math.ceil(out[-1].at_s + length + margin_s))))
+    if start_utc is not None:
+        start = start_utc.replace(microsecond=0)
+        if start < start_utc:
             start += dt.timedelta(seconds=1)
-        out = [Barrier(b.name, b.at_s, start + dt.timedelta(seconds=b.at_s)) for b in out]
+        return [Barrier(b.name, b.at_s, start + dt.timedelta(seconds=b.at_s)) for b in out]
     return out
 
 
@@ -209,6 +274,20 @@ class _Builder:
         four = cast("tuple[float, float, float, float]", tuple(rounded(p) for p in params))
         self.items.append(MissionItem(command, FRAME_MISSION, four, note=note))
 
+    def point(self, x, y, up, note) -> MissionItem:
+        """A positional item that is not part of the mission (a rally point)."""
+        lat, lon = self.frame.to_geodetic(x, y)
+        return MissionItem(
+            command=NAV_RALLY_POINT,
+            frame=FRAME_RELATIVE_ALT,
+            params=(0.0, 0.0, 0.0, 0.0),
+            lat=rounded(lat),
+            lon=rounded(lon),
+            alt=rounded(up - self.lift),
+            local=(float(x), float(y), float(up)),
+            note=note,
+        )
+
     def delay_until(self, barrier: Barrier) -> None:
         utc = barrier.utc
         assert utc is not None
@@ -221,9 +300,25 @@ def vehicle_mission(
     instance: Instance,
     frame: LocalFrame,
     options: MissionOptions,
-    times: list[Barrier],
+    times: list[Barrier] | None,
+    own: list[float] | None = None,
+    rally: tuple[float, float] | None = None,
 ) -> VehicleMission:
-    """The mission of one vehicle of a plan."""
+    """The mission of one vehicle of a plan.
+
+    Parameters
+    ----------
+    vehicle, plan, instance, frame, options
+        What to fly, and how.
+    times
+        The barriers; ``None`` for a draft with zero holds and no ``NAV_DELAY`` (flown by
+        :func:`expected_durations` to learn each leg's duration).
+    own
+        The vehicle's three phase durations as it will fly them (hold sync: the holds make it
+        leave each waypoint at the barrier).
+    rally
+        The vehicle's own ground slot ``(x, y)``: its rally point is there, at its layer.
+    """
     operating = plan.operating_altitude_m
     (x0, y0), (x1, y1) = (vehicle.start.x, vehicle.start.y), (vehicle.end.x, vehicle.end.y)
     home_local = (x0, y0) if vehicle.start.on_ground else (0.0, 0.0)
@@ -235,22 +330,23 @@ def vehicle_mission(
         east, north = frame.to_local(home.lat, home.lon)
         home_local = (float(east), float(north))
     build = _Builder(frame, home, frame.origin.amsl)
+    layer = vehicle.layer_altitude_m
+    point = None if rally is None else build.point(*rally, layer, "rally: own slot and layer")
     start_heading = compass_heading(vehicle.yaw_start_deg)
     end_heading = compass_heading(vehicle.yaw_end_deg)
-    layer = vehicle.layer_altitude_m
-    utc = options.sync == "utc"
+    utc = options.sync == "utc" and times is not None
+    radius = PX4_ACCEPTANCE_M if options.firmware == "px4" else 0.0
 
     takeoff_alt = layer if vehicle.start.on_ground else operating
     build.at(NAV_TAKEOFF, x0, y0, takeoff_alt, (0, 0, 0, start_heading), "take off")
-    build.command(
-        DO_CHANGE_SPEED, (SPEED_TYPE_GROUND, instance.flight.horizontal_speed, -1, 0), "speed"
-    )
-    if utc and not vehicle.start.on_ground:
-        # a launch's takeoff is its phase 1: it starts climbing when its mission starts (at or
-        # before the start time); a start barrier after the climb could already have passed
-        build.delay_until(times[0])
+    flight = instance.flight
+    build.command(DO_CHANGE_SPEED, (SPEED_TYPE_GROUND, flight.horizontal_speed, -1, 0), "speed")
+    if options.firmware == "ardupilot":  # PX4 would read these as horizontal speeds
+        build.command(DO_CHANGE_SPEED, (SPEED_TYPE_CLIMB, flight.climb_rate, -1, 0), "climb")
+        build.command(DO_CHANGE_SPEED, (SPEED_TYPE_DESCENT, flight.climb_rate, -1, 0), "descent")
+    # no barrier at the start: a vehicle whose mission starts after a UTC start barrier's time
+    # would wait a day for it (ArduPilot issue 8226)
 
-    own = _own_durations(vehicle, instance, operating, build.lift)
     clock, departures = 0.0, []
     legs = [
         ((x0, y0, layer), "phase 1: to layer"),
@@ -258,24 +354,75 @@ def vehicle_mission(
         ((x1, y1, operating), "phase 3: to operating altitude"),
     ]
     for k, ((x, y, up), note) in enumerate(legs):
-        clock += own[k]
-        hold = 1.0 if utc else max(1.0, math.floor(times[k + 1].at_s - clock + TIME_TOLERANCE_S))
+        if times is None:
+            hold = 0.0
+        elif utc:
+            hold = 1.0
+        else:
+            assert own is not None  # hold sync needs the vehicle's own durations
+            clock += own[k]
+            hold = max(1.0, math.floor(times[k + 1].at_s - clock + TIME_TOLERANCE_S))
         if k == 2 and vehicle.end.on_ground:
             build.at(NAV_LAND, x, y, 0.0, (0, 0, 0, start_heading), "phase 3: land at depot")
             departures.append(clock)
             return VehicleMission(
-                vehicle.id, vehicle.role, home, home_local, build.items, departures
+                vehicle.id, vehicle.role, home, home_local, build.items, departures, point
             )
-        build.at(NAV_WAYPOINT, x, y, up, (hold, 0, 0, start_heading), note)
+        build.at(NAV_WAYPOINT, x, y, up, (hold, radius, 0, start_heading), note)
         clock += hold
         if utc:
+            assert times is not None
             build.delay_until(times[k + 1])
             clock = times[k + 1].at_s
         departures.append(clock)
     if options.firmware == "ardupilot":
         build.command(CONDITION_YAW, (end_heading, YAW_RATE_DEG_S, 0, 0), "phase 4: yaw")
     build.at(NAV_LOITER_UNLIM, x1, y1, operating, (0, 0, 0, end_heading), "hold position")
-    return VehicleMission(vehicle.id, vehicle.role, home, home_local, build.items, departures)
+    return VehicleMission(
+        vehicle.id, vehicle.role, home, home_local, build.items, departures, point
+    )
+
+
+def start_position(
+    mission: VehicleMission, vehicle: VehicleSpec, plan: PlanFile, origin_amsl: float
+) -> tuple[tuple[float, float, float] | None, tuple[float, float, float] | None]:
+    """(on the ground, in the air): where the vehicle is when its mission starts."""
+    if vehicle.start.on_ground:
+        return (*mission.home_local, mission.home.amsl - origin_amsl), None
+    return None, (vehicle.start.x, vehicle.start.y, plan.operating_altitude_m)
+
+
+def expected_durations(
+    vehicle: VehicleSpec,
+    plan: PlanFile,
+    instance: Instance,
+    frame: LocalFrame,
+    options: MissionOptions,
+    model: AutopilotModel,
+) -> list[float]:
+    """The vehicle's three phase durations (s) when ``model`` flies its mission."""
+    draft = vehicle_mission(vehicle, plan, instance, frame, options, None)
+    ground, air = start_position(draft, vehicle, plan, frame.origin.amsl)
+    reached = reach_times(draft, model, ground, air)
+    return [b - a for a, b in zip([0.0, *reached[:2]], reached[:3], strict=True)]
+
+
+def check_lead(start: dt.datetime, now: dt.datetime) -> None:
+    """UTC sync: the start must leave time to upload, arm and start every mission.
+
+    Raises
+    ------
+    InputError
+        When ``start`` is less than ``MIN_LEAD_S`` after ``now``.
+    """
+    ahead = (start - now).total_seconds()
+    if ahead < MIN_LEAD_S:
+        raise InputError(
+            "<argument>",
+            "start_utc",
+            f"must be at least {MIN_LEAD_S:g} s from now (upload, arming and starting every"
+            f" mission take time; a late start waits a day), got {ahead:.0f} s",
+        )
 
 
 # A migration starts now or soon; these bounds only keep the barrier times (start + up to a

@@ -19,6 +19,7 @@ NAV_TAKEOFF = mavlink.MAV_CMD_NAV_TAKEOFF  # 22
 NAV_DELAY = mavlink.MAV_CMD_NAV_DELAY  # 93
 CONDITION_YAW = mavlink.MAV_CMD_CONDITION_YAW  # 115
 DO_CHANGE_SPEED = mavlink.MAV_CMD_DO_CHANGE_SPEED  # 178
+NAV_RALLY_POINT = mavlink.MAV_CMD_NAV_RALLY_POINT  # 5100: in the rally list, not the mission
 
 FRAME_GLOBAL = mavlink.MAV_FRAME_GLOBAL  # 0: the home row of a WPL file (AMSL)
 FRAME_MISSION = mavlink.MAV_FRAME_MISSION  # 2: items without a position
@@ -26,6 +27,8 @@ FRAME_RELATIVE_ALT = mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT  # 3: every positiona
 
 POSITIONAL = frozenset({NAV_WAYPOINT, NAV_LOITER_UNLIM, NAV_LAND, NAV_TAKEOFF})
 SPEED_TYPE_GROUND = 1  # DO_CHANGE_SPEED p1
+SPEED_TYPE_CLIMB = 2  # ArduCopter only: PX4 reads every type as a horizontal speed
+SPEED_TYPE_DESCENT = 3
 DECIMALS = 8  # lat/lon/param precision written to files (1e-8 deg is about 1 mm)
 
 

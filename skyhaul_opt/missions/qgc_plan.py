@@ -1,8 +1,8 @@
-"""QGroundControl ``.plan`` files (JSON): mission, geofence and (empty) rally points.
+"""QGroundControl ``.plan`` files (JSON): mission, geofence and the vehicle's rally point.
 
 QGC rejects a plan without all three top-level sections, and Qt's JSON reader rejects NaN, so
 the document is complete and written with ``allow_nan=False``. The geofence is one inclusion
-circle that covers the vehicle's home and every waypoint, plus a margin.
+circle that covers the vehicle's home, every waypoint and its rally point, plus a margin.
 """
 
 from __future__ import annotations
@@ -24,6 +24,8 @@ def fence_circle(
 ) -> tuple[float, float, float]:
     """Centre (lat, lon) and radius (m) of an inclusion circle around home and all waypoints."""
     points = [mission.home_local] + [i.local[:2] for i in mission.items if i.local is not None]
+    if mission.rally is not None and mission.rally.local is not None:
+        points.append(mission.rally.local[:2])
     xs, ys = [p[0] for p in points], [p[1] for p in points]
     cx, cy = (min(xs) + max(xs)) / 2.0, (min(ys) + max(ys)) / 2.0
     radius = max(math.dist((cx, cy), p) for p in points) + margin_m
@@ -77,7 +79,12 @@ def plan_document(
             ],
             "polygons": [],
         },
-        "rallyPoints": {"version": 2, "points": []},
+        "rallyPoints": {
+            "version": 2,
+            "points": []
+            if mission.rally is None
+            else [[mission.rally.lat, mission.rally.lon, mission.rally.alt]],
+        },
     }
 
 

@@ -256,5 +256,21 @@ def parse_plan(text: str, source: str) -> tuple[list[ParsedItem], list[float], d
             raise MissionFileError(source, where, "needs center [lat, lon] and radius > 0")
     if _require(rally, "version", int, "rallyPoints", source) != 2:
         raise MissionFileError(source, "rallyPoints.version", "must be 2")
-    _require(rally, "points", list, "rallyPoints", source)
+    for k, point in enumerate(_require(rally, "points", list, "rallyPoints", source)):
+        numbers = isinstance(point, list) and len(point) == 3
+        numbers = numbers and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+            for v in point
+        )
+        if not numbers or not (-90 <= point[0] <= 90 and -180 <= point[1] <= 180):
+            raise MissionFileError(
+                source, f"rallyPoints.points[{k}]", "must be [lat, lon, alt] (degrees, m)"
+            )
     return items, [float(v) for v in home], fence
+
+
+def parse_rally(text: str, source: str) -> list[tuple[float, float, float]]:
+    """The rally points ``(lat, lon, alt above home)`` of a ``.plan`` (read strictly first)."""
+    parse_plan(text, source)
+    points = json.loads(text)["rallyPoints"]["points"]
+    return [(float(p[0]), float(p[1]), float(p[2])) for p in points]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import datetime as dt
 import json
 import os
 
@@ -12,6 +13,15 @@ from skyhaul_opt.missions.strict import parse_plan, parse_wpl
 from .test_commands import ROOT
 
 BEFORE = ROOT / "instances" / "paper" / "exp3-before.json"
+
+
+def _utc(seconds_from_now: float) -> str:
+    """A start time this far from now, as --start-utc takes it."""
+    when = dt.datetime.now(dt.UTC) + dt.timedelta(seconds=seconds_from_now)
+    return when.strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+LATER = _utc(3600.0)  # an hour ahead: more than the mandated lead time
 AFTER = ROOT / "instances" / "paper" / "exp3-after.json"
 
 
@@ -54,9 +64,9 @@ def test_migrate_from_ground_takes_only_the_new_configuration(exp3_files):
     ("file_format", "firmware", "extra", "sync"),
     [
         ("plan", "px4", [], "hold"),
-        ("wpl", "ardupilot", ["--start-utc", "2026-12-14T10:00:00Z"], "utc"),
+        ("wpl", "ardupilot", ["--sync", "utc", "--start-utc", LATER], "utc"),
         ("wpl", "ardupilot", [], "hold"),
-        ("plan", "ardupilot", ["--start-utc", "2026-12-14T10:00:00Z", "--sync", "hold"], "hold"),
+        ("plan", "ardupilot", ["--sync", "hold"], "hold"),
     ],
 )
 def test_export_mission_writes_strictly_valid_files(
@@ -111,6 +121,11 @@ def test_export_of_an_initial_deployment(skyhaul, exp3_files, tmp_path):
         (["--margin", "0.5"], "margin"),
         (["--start-utc", "9999-12-31T23:59:59Z"], "--start-utc"),
         (["--start-utc", "0001-01-01T00:00:00Z"], "--start-utc"),
+        (["--start-utc", LATER], "--start-utc"),  # a clock for hold sync
+        (["--sync", "utc", "--start-utc", _utc(30.0)], "--start-utc"),  # too little lead
+        (["--sync", "utc"], "--start-utc"),
+        (["--vehicle-params", "/nonexistent/vehicle.parm"], "vehicle.parm"),
+        (["--max-start-skew", "-1"], "--max-start-skew"),
     ],
 )
 def test_bad_export_arguments_give_one_line_and_exit_2(skyhaul, exp3_files, tmp_path, extra, field):

@@ -196,7 +196,11 @@ def test_hold_times_make_every_vehicle_leave_within_a_second_of_each_barrier(exp
 
 
 def test_utc_barriers_are_nav_delays_to_the_barrier_times(exp3):
-    """ArduPilot UTC sync: NAV_DELAY p1 = -1 and p2..p4 the UTC h, m, s of each barrier."""
+    """ArduPilot UTC sync: NAV_DELAY p1 = -1 and p2..p4 the UTC h, m, s of each phase's end.
+
+    There is no barrier at the start: a vehicle whose mission starts after that time would
+    wait for it until the next day.
+    """
     instance, plan, _ = exp3
     export = export_missions(instance, plan, "wpl", MissionOptions("ardupilot", "utc", START))
     barriers = export.manifest["sync"]["barriers"]
@@ -204,8 +208,8 @@ def test_utc_barriers_are_nav_delays_to_the_barrier_times(exp3):
     assert wanted[0] == START
     for mission in export.missions:
         delays = [i for i in mission.items if i.command == NAV_DELAY]
-        assert len(delays) == (4 if mission.items[-1].command != NAV_LAND else 3)
-        for item, when in zip(delays, wanted, strict=False):
+        assert len(delays) == (3 if mission.items[-1].command != NAV_LAND else 2)
+        for item, when in zip(delays, wanted[1:], strict=False):
             assert item.params == (-1.0, when.hour, when.minute, when.second)
     assert export.manifest["sync"]["method"] == "utc"
 

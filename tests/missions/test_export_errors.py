@@ -188,7 +188,7 @@ def test_files_that_fly_other_than_the_trajectories_are_refused(exp3):
     gs = next(v for v in edited.vehicles if v.role == "gs")
     relay = next(v for v in edited.vehicles if v.role == "relay")
     gs.layer, gs.layer_altitude_m = relay.layer, relay.layer_altitude_m
-    with pytest.raises(UnsafeExportError, match="flying the files as written, GS and R1"):
+    with pytest.raises(UnsafeExportError, match="flying the files at the plan's speeds, GS and R1"):
         export_missions(instance, edited)
 
 
