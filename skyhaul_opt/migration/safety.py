@@ -47,7 +47,10 @@ def positions_at(trajectory: np.ndarray, times: np.ndarray) -> np.ndarray:
 
 
 def check_separation(
-    trajectories: dict[str, np.ndarray], safety: float, tolerance: float = 1e-6
+    trajectories: dict[str, np.ndarray],
+    safety: float,
+    tolerance: float = 1e-6,
+    involving: str | None = None,
 ) -> SafetyReport:
     """Exact minimum pairwise separation of timed piecewise-linear trajectories.
 
@@ -59,6 +62,9 @@ def check_separation(
         The distance no two vehicles may come closer than.
     tolerance
         Slack below the safety distance before a violation is reported.
+    involving
+        Check only the pairs with this vehicle (the others are known to be apart: a check of
+        one vehicle flown differently, as the mission export's start skews are).
 
     Returns
     -------
@@ -74,6 +80,10 @@ def check_separation(
         times = np.array([times[0], times[0] + 1.0])
     pos = np.stack([positions_at(trajectories[n], times) for n in names], axis=1)  # (T, U, 3)
     a, b = np.triu_indices(len(names), k=1)
+    if involving is not None:
+        k = names.index(involving)
+        mine = (a == k) | (b == k)
+        a, b = a[mine], b[mine]
     start = pos[:-1, a, :] - pos[:-1, b, :]  # (T-1, P, 3) relative position at interval starts
     end = pos[1:, a, :] - pos[1:, b, :]
     velocity = end - start  # per unit of normalized interval time

@@ -173,7 +173,7 @@ def _check_flown(plan, instance, missions, options, models, margin_s) -> None:
                 f"{plan.instance}: flying the files {case.describe()}, {late}; nothing written"
                 f" ({_advice(case, models[0], margin_s)})"
             ) from None
-        report = check_separation(flown, instance.flight.safety_distance)
+        report = check_separation(flown, instance.flight.safety_distance, involving=case.late)
         if not report.safe:
             first = report.violations[0]
             raise UnsafeExportError(

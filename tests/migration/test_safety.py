@@ -177,3 +177,17 @@ def test_fewer_than_two_vehicles_are_trivially_safe(trajectories):
     assert report.safe and report.violations == []
     assert report.min_separation == math.inf
     assert report.closest is None and report.time is None
+
+
+def test_involving_checks_only_the_pairs_of_one_vehicle():
+    """``involving="C"``: A and B crossing is not reported, C meeting A is, with its distance."""
+    trajectories = {
+        "A": traj((0, 0, 0, 60), (10, 100, 0, 60)),
+        "B": traj((0, 50, -100, 60), (10, 50, 100, 60)),  # crosses A at (50, 0) at t = 5
+        "C": traj((0, 0, 8, 60)),  # 8 m from A's start
+    }
+    everything = check_separation(trajectories, 10.0)
+    assert {(v.first, v.second) for v in everything.violations} == {("A", "B"), ("A", "C")}
+    only_c = check_separation(trajectories, 10.0, involving="C")
+    assert [(v.first, v.second) for v in only_c.violations] == [("A", "C")]
+    assert only_c.min_separation == pytest.approx(8.0)
