@@ -5,10 +5,17 @@ its last position afterwards. Between consecutive breakpoints of the union of al
 every vehicle moves linearly, so the squared distance of a pair is a quadratic in time whose
 minimum on the interval is found in closed form. Every pair and every interval is checked; the
 checker knows nothing of how the plan was made.
+
+With an altitude error ``e`` (each vehicle may be up to ``e`` above or below where it was
+told to fly, ``altitude.error_m``), a pair counts as close as it could be: its vertical
+distance less ``2 e`` (never below zero). That shrunk vertical distance is piecewise linear in
+time, with kinks where the true one is ``+-2 e``, so each interval is split there and each
+piece is again a quadratic minimised in closed form: the check stays exact.
 """
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,13 +33,18 @@ class Violation:
 
 @dataclass
 class SafetyReport:
-    """The closest approach of any two vehicles, and every violation."""
+    """The closest approach of any two vehicles, and every violation.
+
+    With ``altitude_error`` > 0 the distances are the worst case over each vehicle being up to
+    that far above or below its trajectory.
+    """
 
     min_separation: float
     closest: tuple[str, str] | None
     time: float | None
     safety: float
     violations: list[Violation] = field(default_factory=list)
+    altitude_error: float = 0.0
 
     @property
     def safe(self) -> bool:
@@ -51,6 +63,7 @@ def check_separation(
     safety: float,
     tolerance: float = 1e-6,
     involving: str | None = None,
+    altitude_error: float = 0.0,
 ) -> SafetyReport:
     """Exact minimum pairwise separation of timed piecewise-linear trajectories.
 
@@ -65,6 +78,9 @@ def check_separation(
     involving
         Check only the pairs with this vehicle (the others are known to be apart: a check of
         one vehicle flown differently, as the mission export's start skews are).
+    altitude_error
+        How far (m) each vehicle may be above or below its trajectory: every pair's vertical
+        distance counts ``2 * altitude_error`` less (never below zero).
 
     Returns
     -------
@@ -72,9 +88,11 @@ def check_separation(
         The minimum separation, where and when, and every violating pair (its closest
         approach).
     """
+    if altitude_error < 0:
+        raise ValueError(f"altitude_error must be non-negative, got {altitude_error}")
     names = sorted(trajectories)
     if len(names) < 2:
-        return SafetyReport(float("inf"), None, None, safety)
+        return SafetyReport(float("inf"), None, None, safety, altitude_error=altitude_error)
     times = np.unique(np.concatenate([trajectories[n][:, 0] for n in names]))
     if len(times) == 1:
         times = np.array([times[0], times[0] + 1.0])
@@ -86,13 +104,10 @@ def check_separation(
         a, b = a[mine], b[mine]
     start = pos[:-1, a, :] - pos[:-1, b, :]  # (T-1, P, 3) relative position at interval starts
     end = pos[1:, a, :] - pos[1:, b, :]
-    velocity = end - start  # per unit of normalized interval time
-    vv = np.sum(velocity * velocity, axis=-1)
-    sv = np.sum(start * velocity, axis=-1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.where(vv > 0, np.clip(-sv / vv, 0.0, 1.0), 0.0)
-    closest = start + velocity * s[..., None]
-    gap = np.sqrt(np.sum(closest * closest, axis=-1))  # (T-1, P)
+    if altitude_error > 0:
+        gap, s = _closest_with_vertical_slack(start, end, 2.0 * altitude_error)
+    else:
+        gap, s = _closest(start, end)
     when = times[:-1, None] + s * np.diff(times)[:, None]
     pair_min = gap.min(axis=0)
     pair_arg = gap.argmin(axis=0)
@@ -107,4 +122,50 @@ def check_separation(
         time=float(when[pair_arg[best], best]),
         safety=safety,
         violations=violations,
+        altitude_error=altitude_error,
     )
+
+
+def _closest(start: np.ndarray, end: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Least norm of ``start + s (end - start)`` over ``s`` in [0, 1], and its ``s``."""
+    velocity = end - start
+    vv = np.sum(velocity * velocity, axis=-1)
+    sv = np.sum(start * velocity, axis=-1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(vv > 0, np.clip(-sv / vv, 0.0, 1.0), 0.0)
+    closest = start + velocity * s[..., None]
+    return np.sqrt(np.sum(closest * closest, axis=-1)), s
+
+
+def _shrunk(relative: np.ndarray, slack: float) -> np.ndarray:
+    """``relative`` with its vertical part moved ``slack`` towards zero (not past it)."""
+    out = relative.copy()
+    z = relative[..., 2]
+    out[..., 2] = np.sign(z) * np.maximum(np.abs(z) - slack, 0.0)
+    return out
+
+
+def _closest_with_vertical_slack(
+    start: np.ndarray, end: np.ndarray, slack: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """As :func:`_closest` for the relative position with its vertical part shrunk by ``slack``.
+
+    The shrunk vertical part is linear between the times the true one crosses ``-slack`` and
+    ``+slack``; on each of those (at most three) pieces the closest approach is closed-form.
+    """
+    dz0, dz = start[..., 2], end[..., 2] - start[..., 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        low = np.where(dz != 0, np.clip((-slack - dz0) / dz, 0.0, 1.0), 0.0)
+        high = np.where(dz != 0, np.clip((slack - dz0) / dz, 0.0, 1.0), 0.0)
+    cuts = [np.zeros_like(dz0), np.minimum(low, high), np.maximum(low, high), np.ones_like(dz0)]
+    velocity = end - start
+    best_gap = np.full(dz0.shape, np.inf)
+    best_s = np.zeros_like(dz0)
+    for u, v in itertools.pairwise(cuts):
+        first = _shrunk(start + velocity * u[..., None], slack)
+        last = _shrunk(start + velocity * v[..., None], slack)
+        gap, s = _closest(first, last)
+        better = gap < best_gap
+        best_gap = np.where(better, gap, best_gap)
+        best_s = np.where(better, u + s * (v - u), best_s)
+    return best_gap, best_s

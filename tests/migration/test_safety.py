@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from skyhaul_opt.migration.plan import plan_migration
 from skyhaul_opt.migration.safety import check_separation, positions_at
@@ -39,7 +41,8 @@ def test_random_migrations_are_planned_safe(chunk, wide_instance, random_migrati
         assert plan.safety.safe and plan.safety.violations == []
         trajectories = {leg.move.vehicle: leg.trajectory for leg in plan.legs}
         assert len(trajectories) == len(plan.legs)  # vehicle ids are unique
-        report = check_separation(trajectories, safety)
+        error = wide_instance.altitude.error
+        report = check_separation(trajectories, safety, altitude_error=error)
         assert report.safe, (old, new, depot, report.violations[:3])
         assert report.min_separation >= safety - 1e-6
         assert report.min_separation == pytest.approx(plan.safety.min_separation)
@@ -191,3 +194,78 @@ def test_involving_checks_only_the_pairs_of_one_vehicle():
     only_c = check_separation(trajectories, 10.0, involving="C")
     assert [(v.first, v.second) for v in only_c.violations] == [("A", "C")]
     assert only_c.min_separation == pytest.approx(8.0)
+
+
+def test_layers_the_safety_distance_plus_twice_the_error_apart_pass_closer_ones_do_not():
+    """Stacked hovering vehicles, 2 m altitude error: 14 m apart count 10 m (safe), 12 m fail.
+
+    Without the error the same 12 m stack passes; the report records the error it assumed.
+    """
+    low = traj((0, 0, 0, 60), (10, 0, 0, 60))
+    for gap, safe in ((14.0, True), (12.0, False)):
+        high = traj((0, 0, 0, 60 + gap), (10, 0, 0, 60 + gap))
+        report = check_separation({"A": low, "B": high}, 10.0, altitude_error=2.0)
+        assert report.safe is safe and report.altitude_error == 2.0
+        assert report.min_separation == pytest.approx(gap - 4.0)
+    assert check_separation({"A": low, "B": high}, 10.0).safe
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    horizontal=st.floats(0.0, 30.0),
+    vertical=st.floats(-30.0, 30.0),
+    error=st.floats(0.0, 5.0),
+)
+def test_a_hovering_pair_counts_its_vertical_distance_less_twice_the_error(
+    horizontal, vertical, error
+):
+    """Any offset: distance = hypot(horizontal, max(|dz| - 2 e, 0)), never below horizontal."""
+    a = traj((0, 0, 0, 60), (10, 0, 0, 60))
+    b = traj((0, horizontal, 0, 60 + vertical), (10, horizontal, 0, 60 + vertical))
+    report = check_separation({"A": a, "B": b}, 1e9, altitude_error=error)
+    expected = math.hypot(horizontal, max(abs(vertical) - 2 * error, 0.0))
+    assert report.min_separation == pytest.approx(expected, abs=1e-9)
+
+
+def _worst_case_distance(first, second, error):
+    """Least distance when each vehicle is anywhere up to ``error`` above or below its point."""
+    relative = first - second
+    vertical = np.maximum(np.abs(relative[:, 2]) - 2 * error, 0.0)
+    return np.hypot(np.linalg.norm(relative[:, :2], axis=1), vertical)
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_the_altitude_margin_stays_exact_against_dense_sampling(seed):
+    """Random climbing and descending trajectories with an error of 0.5-4 m: exact minimum.
+
+    The shrunk vertical distance has kinks where the true one crosses +-2 e, inside intervals;
+    the checker splits there. Dense sampling of the worst case (each vehicle moved 2 e towards
+    the other, vertically) never beats the exact minimum and misses it by at most the sampling
+    step times the top speeds; the reported instant gives the reported distance.
+    """
+    rng = np.random.default_rng([seed, 15])
+    error = float(rng.uniform(0.5, 4.0))
+    trajectories = {f"V{k}": _random_trajectory(rng) for k in range(int(rng.integers(2, 6)))}
+    report = check_separation(trajectories, safety=1e9, altitude_error=error)
+    names = sorted(trajectories)
+    assert len(report.violations) == len(names) * (len(names) - 1) // 2
+    samples = np.linspace(-1.0, 21.0, 4001)
+    step = samples[1] - samples[0]
+    positions = {n: positions_at(t, samples) for n, t in trajectories.items()}
+    for violation in report.violations:
+        first, second = trajectories[violation.first], trajectories[violation.second]
+        sampled = _worst_case_distance(
+            positions[violation.first], positions[violation.second], error
+        )
+        slack = (_max_speed(first) + _max_speed(second)) * step / 2
+        assert violation.distance <= sampled.min() + 1e-9
+        assert sampled.min() <= violation.distance + slack + 1e-9
+        at = np.array([violation.time])
+        here = _worst_case_distance(positions_at(first, at), positions_at(second, at), error)
+        assert here[0] == pytest.approx(violation.distance, abs=1e-9)
+
+
+def test_a_negative_altitude_error_is_refused():
+    """altitude_error < 0 is a programming error: ValueError naming it."""
+    with pytest.raises(ValueError, match="altitude_error"):
+        check_separation({"A": traj((0, 0, 0, 60))}, 10.0, altitude_error=-1.0)
