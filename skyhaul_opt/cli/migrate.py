@@ -97,8 +97,10 @@ def _summary(plan, output: str) -> list[str]:
     ]
     lines += [f"phase       {name}: {start:.1f} - {end:.1f} s" for name, start, end in plan.phases]
     lines.append(f"makespan    {plan.makespan:.1f} s")
+    error = plan.safety.altitude_error
+    off = f", each vehicle up to {error:g} m off its altitude" if error > 0 else ""
     lines.append(
-        f"separation  {plan.safety.min_separation:.2f} m at least (safety distance"
+        f"separation  {plan.safety.min_separation:.2f} m at least{off} (safety distance"
         f" {plan.safety.safety:g} m)"
     )
     if output != STDOUT:

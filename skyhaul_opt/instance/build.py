@@ -107,12 +107,12 @@ def instance_from_document(
     )
     relays = _layout(spec.relays.radios, spec.relays.offsets_deg, source, "relays")
     applications = tuple(_application(a, i, source) for i, a in enumerate(spec.applications))
-    altitude = _altitude(spec.altitude, source)
     flight = FlightParameters(
         horizontal_speed=spec.flight.horizontal_speed_mps,
         climb_rate=spec.flight.climb_rate_mps,
         safety_distance=spec.flight.safety_distance_m,
     )
+    altitude = _altitude(spec.altitude, flight.safety_distance, source)
     _check_applications(spec.applications, applications, flight.safety_distance, source)
     origin = None
     if spec.origin is not None:
@@ -230,7 +230,7 @@ def _check_applications(
                 raise InputError(source, f"applications[{i}]", problem)
 
 
-def _altitude(spec: AltitudeSpec, source: str) -> AltitudeBand:
+def _altitude(spec: AltitudeSpec, safety: float, source: str) -> AltitudeBand:
     if spec.floor_m >= spec.ceiling_m:
         problem = f"must be below ceiling_m ({spec.ceiling_m:g}), got {spec.floor_m:g}"
         raise InputError(source, "altitude.floor_m", problem)
@@ -240,4 +240,7 @@ def _altitude(spec: AltitudeSpec, source: str) -> AltitudeBand:
             f" got {spec.operating_m:g}"
         )
         raise InputError(source, "altitude.operating_m", problem)
-    return AltitudeBand(spec.operating_m, spec.layer_spacing_m, spec.floor_m, spec.ceiling_m)
+    spacing = spec.layer_spacing_m
+    if spacing is None:
+        spacing = safety + 2.0 * spec.error_m
+    return AltitudeBand(spec.operating_m, spacing, spec.floor_m, spec.ceiling_m, spec.error_m)

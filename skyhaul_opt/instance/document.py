@@ -58,6 +58,7 @@ def instance_document(instance: Instance) -> dict[str, Any]:
     document["altitude"] = {
         "operating_m": a.operating,
         "layer_spacing_m": a.layer_spacing,
+        "error_m": a.error,
         "floor_m": a.floor,
         "ceiling_m": a.ceiling,
     }

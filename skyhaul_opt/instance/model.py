@@ -116,12 +116,19 @@ class Session:
 
 @dataclass(frozen=True)
 class AltitudeBand:
-    """Altitudes (m above the GS take-off point) for operation and migration layers."""
+    """Altitudes (m above the GS take-off point) for operation and migration layers.
+
+    ``error`` is how far a vehicle may be above or below the altitude it was told to hold
+    (``altitude.error_m``); layers are at least the safety distance plus twice it apart, and the
+    separation checker counts every vertical distance ``2 * error`` short. The default spacing
+    (14 m) is that least one for the default safety distance (10 m) and error (2 m).
+    """
 
     operating: float = 60.0
-    layer_spacing: float = 10.0
+    layer_spacing: float = 14.0
     floor: float = 20.0
     ceiling: float = 120.0
+    error: float = 2.0
 
 
 @dataclass(frozen=True)

@@ -188,11 +188,20 @@ class AltitudeSpec(pydantic.BaseModel):
     operating_m: float = pydantic.Field(
         default=60.0, gt=0, le=limits.MAX_ALTITUDE_M, description="operating altitude"
     )
-    layer_spacing_m: float = pydantic.Field(
-        default=10.0,
+    layer_spacing_m: float | None = pydantic.Field(
+        default=None,
         gt=0,
         le=limits.MAX_ALTITUDE_M,
-        description="vertical spacing of migration layers",
+        description="vertical spacing of migration layers, at least the safety distance plus"
+        " twice error_m (the default)",
+    )
+    error_m: float = pydantic.Field(
+        default=2.0,
+        ge=0,
+        le=limits.MAX_SAFETY_DISTANCE_M,
+        description="how far a vehicle may be above or below the altitude it holds (GNSS and"
+        " barometer): layers are spaced for it and the separation checker counts every"
+        " vertical distance twice this short",
     )
     floor_m: float = pydantic.Field(
         default=20.0, ge=0, le=limits.MAX_ALTITUDE_M, description="lowest allowed altitude"

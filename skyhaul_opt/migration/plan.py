@@ -11,8 +11,10 @@ separated by synchronization barriers:
 
 Colour 0 is the operating altitude; the others alternate above and below it, one layer spacing
 apart (``+1, -1, +2, -2, ...``), inside ``[floor, ceiling]``. The layer spacing must be at least
-the safety distance, so that moves on different layers never come too close. A plan is checked
-by the independent safety checker (:mod:`.safety`) before it is returned.
+the safety distance plus twice the altitude error (``altitude.error_m``), so that moves on
+different layers never come too close even with both vehicles off their altitude the wrong
+way. A plan is checked by the independent safety checker (:mod:`.safety`), with that altitude
+error, before it is returned.
 """
 
 from __future__ import annotations
@@ -174,12 +176,13 @@ def schedule_moves(
         As :func:`plan_migration`.
     """
     band, flight = instance.altitude, instance.flight
-    if band.layer_spacing < flight.safety_distance - 1e-9:
+    least = flight.safety_distance + 2.0 * band.error
+    if band.layer_spacing < least - 1e-9:
         raise InputError(
             instance.source,
             "altitude.layer_spacing_m",
-            f"must be at least the safety distance ({flight.safety_distance:g} m) so that layers"
-            f" keep vehicles apart, got {band.layer_spacing:g}",
+            f"must be at least the safety distance plus twice altitude.error_m ({least:g} m)"
+            f" so that layers keep vehicles apart, got {band.layer_spacing:g}",
         )
     conflicts = conflict_graph(moves.moves, flight.safety_distance)
     colouring = colour_conflicts(conflicts, exact_limit=exact_limit)
@@ -214,7 +217,9 @@ def schedule_moves(
         for m in moves.moves
     ]
     report = check_separation(
-        {leg.move.vehicle: leg.trajectory for leg in legs}, flight.safety_distance
+        {leg.move.vehicle: leg.trajectory for leg in legs},
+        flight.safety_distance,
+        altitude_error=band.error,
     )
     if not report.safe:
         first = report.violations[0]

@@ -174,6 +174,7 @@ def plan_document(plan: MigrationPlan) -> dict[str, Any]:
             "closest": list(safety.closest) if safety.closest else None,
             "time_s": safety.time,
             "safety_distance_m": safety.safety,
+            "altitude_error_m": safety.altitude_error,
             "violations": [],
         },
         "vehicles": vehicles,

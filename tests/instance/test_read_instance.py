@@ -57,11 +57,15 @@ def test_directions_give_sessions_with_sources_and_sinks(base_document):
 
 
 def test_defaults_fill_optional_sections(base_document):
-    """Altitude and flight default to 60/10/20/120 m and 5 m/s, 2 m/s, 10 m."""
+    """Altitude and flight default to 60/14/20/120 m, 2 m error, and 5 m/s, 2 m/s, 10 m.
+
+    The default layer spacing is the safety distance plus twice the altitude error.
+    """
     del base_document["altitude"], base_document["flight"]
     instance = instance_from_document(base_document)
     band = instance.altitude
-    assert (band.operating, band.layer_spacing, band.floor, band.ceiling) == (60, 10, 20, 120)
+    assert (band.operating, band.layer_spacing, band.floor, band.ceiling) == (60, 14, 20, 120)
+    assert band.error == 2.0
     assert instance.flight.safety_distance == 10.0
     assert instance.max_relays is None and instance.origin is None
 

@@ -35,12 +35,12 @@ def exp3_configurations(paper_instances):
 
 @pytest.fixture(scope="session")
 def wide_instance(paper_instances):
-    """exp3-after with a tall altitude band (20-400 m), room for every colour count below 30.
+    """exp3-after with a tall altitude band (20-500 m, 14 m layers), room for 30 colours.
 
     The planner only reads the instance's altitude band, flight parameters and names.
     """
     return dataclasses.replace(
-        paper_instances["exp3-after"], altitude=AltitudeBand(60.0, 10.0, 20.0, 400.0)
+        paper_instances["exp3-after"], altitude=AltitudeBand(60.0, 14.0, 20.0, 500.0, 2.0)
     )
 
 

@@ -33,15 +33,17 @@ def configuration(relays, apps=()):
     )
 
 
-def with_band(instance, operating=60.0, spacing=10.0, floor=30.0, ceiling=120.0):
-    """The instance with another altitude band."""
-    return dataclasses.replace(instance, altitude=AltitudeBand(operating, spacing, floor, ceiling))
+def with_band(instance, operating=60.0, spacing=14.0, floor=30.0, ceiling=120.0, error=2.0):
+    """The instance with another altitude band (altitude error ``error`` m)."""
+    band = AltitudeBand(operating, spacing, floor, ceiling, error)
+    return dataclasses.replace(instance, altitude=band)
 
 
 def independently_safe(plan, instance):
     """check_separation, re-run on the plan's legs, finds no violation."""
     trajectories = {leg.move.vehicle: leg.trajectory for leg in plan.legs}
-    return check_separation(trajectories, instance.flight.safety_distance).safe
+    safety, error = instance.flight.safety_distance, instance.altitude.error
+    return check_separation(trajectories, safety, altitude_error=error).safe
 
 
 def assert_phases_respected(plan, instance):
@@ -115,27 +117,32 @@ def test_exp3_repurposed_relay_changes_layer(exp3_configurations):
     apps = [leg for leg in plan.legs if leg.move.role == "application"]
     assert all(app.layer != relay.layer for app in apps)  # their tracks overlap the relay's
     assert plan.safety.safe and independently_safe(plan, instance)
-    assert plan.safety.min_separation == pytest.approx(instance.altitude.layer_spacing)
+    band = instance.altitude  # one layer apart, both vehicles off by the error towards each other
+    assert plan.safety.min_separation == pytest.approx(band.layer_spacing - 2 * band.error)
     assert_phases_respected(plan, instance)
 
 
 def test_layer_sequence_alternates_above_and_below_inside_the_band(paper_instances):
-    """Band 30-120 m around 60 m, 10 m apart: 0, +1, -1, +2, -2, +3, -3, then only upwards."""
+    """Band 30-120 m around 60 m, 14 m apart: 0, +1, -1, +2, -2, then only upwards.
+
+    14 m is the instance's default spacing: 10 m safety distance plus twice the 2 m error.
+    """
     instance = paper_instances["exp3-after"]
+    assert instance.altitude.layer_spacing == 14.0
     assert layer_sequence(instance, 1) == [0]
     assert layer_sequence(instance, 5) == [0, 1, -1, 2, -2]
-    assert layer_sequence(instance, 10) == [0, 1, -1, 2, -2, 3, -3, 4, 5, 6]
+    assert layer_sequence(instance, 7) == [0, 1, -1, 2, -2, 3, 4]
 
 
 def test_layer_sequence_refuses_a_band_without_room(paper_instances):
-    """Eleven layers do not fit in 30-120 m: InputError on ``altitude`` saying 10 fit."""
+    """Eight 14 m layers do not fit in 30-120 m: InputError on ``altitude`` saying 7 fit."""
     instance = paper_instances["exp3-after"]
     with pytest.raises(InputError) as caught:
-        layer_sequence(instance, 11)
+        layer_sequence(instance, 8)
     assert caught.value.path == "altitude"
     assert caught.value.source == instance.source
     message = str(caught.value)
-    assert "30-120 m holds 10 layers" in message and "needs 11" in message
+    assert "30-120 m holds 7 layers" in message and "needs 8" in message
     assert "\n" not in message
 
 
@@ -176,21 +183,27 @@ def test_layer_sequence_fills_any_band_in_order(
 def test_a_band_too_small_for_the_colours_is_refused_by_plan_migration(exp3_configurations):
     """exp3 needs two layers; a band that is only the operating altitude holds one: InputError."""
     instance, old, new = exp3_configurations
-    flat = with_band(instance, 60.0, 10.0, 60.0, 60.0)
+    flat = with_band(instance, 60.0, 14.0, 60.0, 60.0)
     with pytest.raises(InputError, match=r"holds 1 layers .* needs 2"):
         plan_migration(flat, old, new)
 
 
-def test_layer_spacing_below_the_safety_distance_is_refused(exp3_configurations):
-    """Layers 9 m apart with a 10 m safety distance: InputError on altitude.layer_spacing_m."""
+def test_layer_spacing_below_the_safety_distance_plus_the_margin_is_refused(exp3_configurations):
+    """Layers 13 m apart, 10 m safety and 2 m altitude error (14 m needed): InputError.
+
+    Exactly 14 m is enough; with no altitude error, 10 m is.
+    """
     instance, old, new = exp3_configurations
-    tight = with_band(instance, spacing=9.0)
+    tight = with_band(instance, spacing=13.0)
     with pytest.raises(InputError) as caught:
         plan_migration(tight, old, new)
     assert caught.value.path == "altitude.layer_spacing_m"
-    assert "safety distance (10 m)" in str(caught.value) and "got 9" in str(caught.value)
-    exactly = plan_migration(with_band(instance, spacing=10.0), old, new)  # equal is enough
-    assert exactly.safety.safe
+    message = str(caught.value)
+    assert "twice altitude.error_m (14 m)" in message and "got 13" in message
+    exactly = plan_migration(with_band(instance, spacing=14.0), old, new)  # equal is enough
+    assert exactly.safety.safe and exactly.safety.altitude_error == 2.0
+    exact = plan_migration(with_band(instance, spacing=10.0, error=0.0), old, new)
+    assert exact.safety.safe and exact.safety.min_separation == pytest.approx(10.0)
 
 
 def _assert_launched_from_slots(plan, instance, depot):

@@ -116,7 +116,9 @@ def assert_round_trip(plan, path):
     assert read.colouring["colours"] == plan.colouring.colours
     assert read.colouring["layers"] == plan.layers_used
     assert read.safety["violations"] == []
-    report = check_separation(read_trajectories, plan.safety.safety)
+    assert read.safety["altitude_error_m"] == plan.safety.altitude_error
+    error = read.safety["altitude_error_m"]
+    report = check_separation(read_trajectories, plan.safety.safety, altitude_error=error)
     assert report.safe
     if math.isfinite(plan.safety.min_separation):
         assert read.safety["min_separation_m"] == plan.safety.min_separation
