@@ -166,7 +166,9 @@ def run(args: argparse.Namespace) -> int:
     print(f"sync        {sync} (margin {sync_info['margin_s']:g} s per phase)")
     print(
         f"flown at    {export.manifest['flown_at']['vehicle']}, the plan's speeds, starts"
-        f" up to {args.max_start_skew:g} s late: separation kept"
+        f" up to {args.max_start_skew:g} s late, each up to"
+        f" {export.manifest['flown_at']['altitude_error_m']:g} m off its altitude:"
+        " separation kept"
     )
     for barrier in sync_info["barriers"]:
         at = f" = {barrier['utc']}" if barrier["utc"] else ""

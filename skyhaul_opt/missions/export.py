@@ -173,13 +173,21 @@ def _check_flown(plan, instance, missions, options, models, margin_s) -> None:
                 f"{plan.instance}: flying the files {case.describe()}, {late}; nothing written"
                 f" ({_advice(case, models[0], margin_s)})"
             ) from None
-        report = check_separation(flown, instance.flight.safety_distance, involving=case.late)
+        report = check_separation(
+            flown,
+            instance.flight.safety_distance,
+            involving=case.late,
+            altitude_error=instance.altitude.error,
+        )
         if not report.safe:
             first = report.violations[0]
+            error = instance.altitude.error
+            off = f" (each up to {error:g} m off its altitude)" if error > 0 else ""
             raise UnsafeExportError(
                 f"{plan.instance}: flying the files {case.describe()}, {first.first} and"
-                f" {first.second} come {first.distance:.2f} m apart at t = {first.time:.1f} s;"
-                f" nothing written ({_advice(case, models[0], margin_s)})"
+                f" {first.second} come {first.distance:.2f} m apart{off} at"
+                f" t = {first.time:.1f} s; nothing written"
+                f" ({_advice(case, models[0], margin_s)})"
             )
 
 
@@ -506,6 +514,7 @@ def _manifest(
             "speeds": dict(model.sources),
             "also": "the plan's speeds, and each vehicle starting up to"
             f" {options.max_start_skew_s:g} s late",
+            "altitude_error_m": instance.altitude.error,
         },
         "plan_makespan_s": plan.makespan_s,
         "vehicles": [

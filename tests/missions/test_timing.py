@@ -137,32 +137,36 @@ def _plans(exp3, paradise_plans):
 def test_files_flown_at_firmware_defaults_with_start_skews_keep_the_safety_distance(
     exp3, paradise_plans, firmware
 ):
-    """Every file re-flown at the firmware's defaults keeps the safety distance.
+    """Every file re-flown at the firmware's defaults keeps the safety distance plus the margin.
 
-    exp3 and two 61-66 vehicle plans, both firmwares, on time and with any one vehicle 1-5 s late.
+    exp3 and two 61-66 vehicle plans, both firmwares, on time and with any one vehicle 1-5 s
+    late; every vehicle may be up to ``altitude.error_m`` (2 m) above or below where it flies.
     """
     for name, (instance, plan) in _plans(exp3, paradise_plans).items():
+        assert instance.altitude.error == 2.0
         export = export_missions(instance, plan, "plan", MissionOptions(firmware))
-        safety = instance.flight.safety_distance
+        safety, error = instance.flight.safety_distance, instance.altitude.error
         for case, flown, late in _reflown(export, plan, instance, firmware, SKEWS):
-            report = check_separation(flown, safety, involving=late)
+            report = check_separation(flown, safety, involving=late, altitude_error=error)
             assert report.safe, f"{name}, {firmware}, {case}: {report.violations[:1]}"
 
 
 def test_an_export_that_cannot_be_made_safe_is_refused_with_why(paradise_plans):
-    """PX4 defaults, a 2 s margin and 5 s start skews on a 61-vehicle launch lose separation.
+    """A 2 s margin against start skews up to 8 s on a 61-vehicle launch loses separation.
 
-    The export is refused (exit 4 class) with the case, the vehicles, the distance and what to
-    change; the default margin (computed from skew and speeds) exports the same plan.
+    The export is refused (exit 4 class) with the case, the vehicles, the distance counted
+    with the altitude error, and what to change; the default margin (computed from skew and
+    speeds) exports the same plan.
     """
     instance, plan = paradise_plans["paradise-10 launch"]
+    tight = MissionOptions("px4", margin_s=2.0, max_start_skew_s=8.0)
     with pytest.raises(UnsafeExportError) as refused:
-        export_missions(instance, plan, "plan", MissionOptions("px4", margin_s=2.0))
+        export_missions(instance, plan, "plan", tight)
     message = str(refused.value)
     assert UnsafeExportError.exit_code == 4
-    assert "at PX4 defaults" in message and "s late" in message and "m apart" in message
+    assert "s late" in message and "m apart (each up to 2 m off its altitude)" in message
     assert "start every mission within" in message and "nothing written" in message
-    export = export_missions(instance, plan, "plan", MissionOptions("px4"))
+    export = export_missions(instance, plan, "plan", MissionOptions("px4", max_start_skew_s=8.0))
     assert export.manifest["sync"]["margin_s"] > 2.0
 
 
