@@ -35,6 +35,10 @@ MAX_SAFETY_DISTANCE_M = 1_000.0
 
 # Fleet and plan sizes.
 MAX_FLEET = 10_000
+# More ground-station sites than this is a generated file gone wrong, not an incident.
+MAX_GROUND_STATIONS = 64
+# A GS uplink (Mbps): 1 Tbps is beyond any fibre drop an incident gets.
+MAX_UPLINK_MBPS = 1_000_000.0
 MAX_LAYER_INDEX = 1_000
 # Plan times (s): a migration of more than a day is not a migration.
 MAX_PLAN_TIME_S = 86_400.0

@@ -13,6 +13,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from skyhaul_opt import limits
 from skyhaul_opt.capacity.profile import RadioProfile
 from skyhaul_opt.capacity.profile_file import (
     ProfileSpec,
@@ -24,6 +25,7 @@ from skyhaul_opt.capacity.profile_file import (
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import read_source
 from skyhaul_opt.geometry import TWO_PI, wrap_angle
+from skyhaul_opt.instance.geodesy import LocalFrame
 from skyhaul_opt.instance.model import (
     GS_ID,
     AltitudeBand,
@@ -31,6 +33,7 @@ from skyhaul_opt.instance.model import (
     Direction,
     FlightParameters,
     GeodeticOrigin,
+    GroundStationSite,
     Instance,
     RadioLayout,
 )
@@ -102,9 +105,9 @@ def instance_from_document(
     """
     spec = validate(InstanceFile, raw, source)
     profile = _resolve_profile(spec.radio_profile, source, Path(base_dir))
-    ground_station = _layout(
-        spec.ground_station.radios, spec.ground_station.offsets_deg, source, "ground_station"
-    )
+    origin = None
+    if spec.origin is not None:
+        origin = GeodeticOrigin(spec.origin.lat, spec.origin.lon, spec.origin.amsl_m)
     relays = _layout(spec.relays.radios, spec.relays.offsets_deg, source, "relays")
     applications = tuple(_application(a, i, source) for i, a in enumerate(spec.applications))
     flight = FlightParameters(
@@ -113,10 +116,9 @@ def instance_from_document(
         safety_distance=spec.flight.safety_distance_m,
     )
     altitude = _altitude(spec.altitude, flight.safety_distance, source)
-    _check_applications(spec.applications, applications, flight.safety_distance, source)
-    origin = None
-    if spec.origin is not None:
-        origin = GeodeticOrigin(spec.origin.lat, spec.origin.lon, spec.origin.amsl_m)
+    sites = _sites(spec, origin, flight.safety_distance, source)
+    ground_station = sites[0].radios
+    _check_applications(spec.applications, applications, sites, flight.safety_distance, source)
     return Instance(
         name=spec.name,
         description=spec.description,
@@ -129,7 +131,66 @@ def instance_from_document(
         flight=flight,
         origin=origin,
         source=source,
+        ground_stations=() if spec.ground_stations is None else sites,
     )
+
+
+def _sites(
+    spec: InstanceFile, origin: GeodeticOrigin | None, safety_distance: float, source: str
+) -> tuple[GroundStationSite, ...]:
+    """The GS sites: the one GS at the origin, or the listed ones, checked against each other."""
+    if spec.ground_station is not None and spec.ground_stations is not None:
+        raise InputError(
+            source, "ground_stations", "give ground_station or ground_stations, not both"
+        )
+    if spec.ground_station is not None:
+        layout = _layout(
+            spec.ground_station.radios, spec.ground_station.offsets_deg, source, "ground_station"
+        )
+        return (GroundStationSite(GS_ID, 0.0, 0.0, layout),)
+    if spec.ground_stations is None:
+        raise InputError(
+            source, "ground_station", "missing (give ground_station or ground_stations)"
+        )
+    frame = None if origin is None else LocalFrame(origin)
+    sites: list[GroundStationSite] = []
+    first_index: dict[str, int] = {}
+    for i, given in enumerate(spec.ground_stations):
+        path = f"ground_stations[{i}]"
+        if given.id in first_index:
+            first = first_index[given.id]
+            problem = f'duplicate id "{given.id}" (first used by ground_stations[{first}])'
+            raise InputError(source, f"{path}.id", problem)
+        first_index[given.id] = i
+        if given.x is not None and given.y is not None:
+            x, y = given.x, given.y
+        elif frame is None or given.lat is None or given.lon is None:
+            raise InputError(
+                source, f"{path}.lat", "a position in lat and lon needs the instance's origin"
+            )
+        else:
+            east, north = frame.to_local(given.lat, given.lon)
+            x, y = float(east), float(north)
+            if max(abs(x), abs(y)) > limits.MAX_COORDINATE_M:
+                problem = (
+                    f"lies {math.hypot(x, y) / 1000:.0f} km from the origin, beyond"
+                    f" {limits.MAX_COORDINATE_M / 1000:g} km"
+                )
+                raise InputError(source, path, problem)
+        layout = _layout(given.radios, given.offsets_deg, source, path)
+        sites.append(
+            GroundStationSite(given.id, float(x), float(y), layout, given.uplink_mbps, given.fixed)
+        )
+    for i, site in enumerate(sites):
+        for j in range(i):
+            gap = math.hypot(site.x - sites[j].x, site.y - sites[j].y)
+            if gap < safety_distance:
+                problem = (
+                    f"{gap:.2f} m from ground_stations[{j}] ({sites[j].id}), closer than the"
+                    f" safety distance {safety_distance:g} m"
+                )
+                raise InputError(source, f"ground_stations[{i}]", problem)
+    return tuple(sites)
 
 
 def _resolve_profile(reference: Any, source: str, base_dir: Path) -> RadioProfile:
@@ -189,9 +250,6 @@ def _application(spec: ApplicationSpec, index: int, source: str) -> Application:
         x, y = spec.r * math.cos(theta), spec.r * math.sin(theta)
     if spec.id == GS_ID:
         raise InputError(source, f"applications[{index}].id", f'"{GS_ID}" is the ground station')
-    if math.hypot(x, y) < COINCIDENT_M:
-        problem = "position coincides with the ground station at the origin"
-        raise InputError(source, f"applications[{index}]", problem)
     directions: tuple[Direction, ...] = (
         ("upstream", "downstream") if spec.direction == "both" else (spec.direction,)
     )
@@ -201,24 +259,40 @@ def _application(spec: ApplicationSpec, index: int, source: str) -> Application:
 def _check_applications(
     specs: list[ApplicationSpec],
     applications: tuple[Application, ...],
+    sites: tuple[GroundStationSite, ...],
     safety_distance: float,
     source: str,
 ) -> None:
     first_index: dict[str, int] = {}
+    site_ids = {site.id for site in sites}
     for index, spec in enumerate(specs):
         if spec.id in first_index:
             problem = (
                 f'duplicate id "{spec.id}" (first used by applications[{first_index[spec.id]}])'
             )
             raise InputError(source, f"applications[{index}].id", problem)
+        if spec.id in site_ids:
+            raise InputError(
+                source, f"applications[{index}].id", f'"{spec.id}" is a ground station'
+            )
         first_index[spec.id] = index
     for i, app in enumerate(applications):
-        if app.radius < safety_distance:
-            problem = (
-                f"{app.radius:.2f} m from the ground station, closer than the safety distance"
-                f" {safety_distance:g} m"
-            )
-            raise InputError(source, f"applications[{i}]", problem)
+        for site in sites:
+            gap = math.hypot(app.x - site.x, app.y - site.y)
+            classic = len(sites) == 1 and site.id == GS_ID and site.x == site.y == 0.0
+            if gap < COINCIDENT_M:
+                where = (
+                    "the ground station at the origin" if classic else f"ground station {site.id}"
+                )
+                problem = f"position coincides with {where}"
+                raise InputError(source, f"applications[{i}]", problem)
+            if gap < safety_distance:
+                name = "the ground station" if classic else f"ground station {site.id}"
+                problem = (
+                    f"{gap:.2f} m from {name}, closer than the safety distance"
+                    f" {safety_distance:g} m"
+                )
+                raise InputError(source, f"applications[{i}]", problem)
         for j in range(i):
             other = applications[j]
             gap = math.hypot(app.x - other.x, app.y - other.y)

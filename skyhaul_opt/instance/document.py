@@ -8,7 +8,7 @@ from typing import Any
 from skyhaul_opt.capacity.profile_file import bundled_profile_names, load_bundled_profile
 from skyhaul_opt.fileio import dumps_json
 from skyhaul_opt.geometry import degrees_exact
-from skyhaul_opt.instance.model import Instance, RadioLayout
+from skyhaul_opt.instance.model import GroundStationSite, Instance, RadioLayout
 from skyhaul_opt.safe_output import atomic_write_text
 
 
@@ -20,6 +20,14 @@ def _radios(layout: RadioLayout) -> dict[str, Any]:
     if layout.offsets != equal.offsets:
         document["offsets_deg"] = [degrees_exact(o) for o in layout.offsets]
     return document
+
+
+def _site(site: GroundStationSite) -> dict[str, Any]:
+    entry: dict[str, Any] = {"id": site.id, "x": site.x, "y": site.y, **_radios(site.radios)}
+    if site.uplink is not None:
+        entry["uplink_mbps"] = site.uplink
+    entry["fixed"] = site.fixed
+    return entry
 
 
 def _profile(instance: Instance) -> Any:
@@ -45,7 +53,10 @@ def instance_document(instance: Instance) -> dict[str, Any]:
         o = instance.origin
         document["origin"] = {"lat": o.lat, "lon": o.lon, "amsl_m": o.amsl}
     document["radio_profile"] = _profile(instance)
-    document["ground_station"] = _radios(instance.ground_station)
+    if instance.multi_gs:
+        document["ground_stations"] = [_site(site) for site in instance.ground_stations]
+    else:
+        document["ground_station"] = _radios(instance.ground_station)
     document["relays"] = relays
     apps = []
     for app in instance.applications:

@@ -1,7 +1,8 @@
 """The typed instance (layer 3): validated, immutable data that solvers work on.
 
-Angles are radians here, positions metres east/north of the ground-station (GS) UAV, which
-is node ``"GS"`` at the origin.
+Angles are radians here, positions metres east/north of the origin. A single-GS instance has
+its ground-station (GS) UAV, node ``"GS"``, at the origin; a multi-GS instance lists its GS
+sites (:class:`GroundStationSite`), each fixed (always used) or a candidate.
 """
 
 from __future__ import annotations
@@ -115,6 +116,37 @@ class Session:
 
 
 @dataclass(frozen=True)
+class GroundStationSite:
+    """A place where the backhaul reaches the ground network: one GS UAV, if it is used.
+
+    Attributes
+    ----------
+    id
+        The GS node's id in configurations and routes.
+    x, y
+        Position, metres east and north of the origin.
+    radios
+        Its horizontal radios.
+    uplink
+        Capacity of its connection to the ground network (Mbps); ``None`` for unlimited.
+    fixed
+        Always used; otherwise a candidate that a method may choose.
+    """
+
+    id: str
+    x: float
+    y: float
+    radios: RadioLayout
+    uplink: float | None = None
+    fixed: bool = True
+
+    @property
+    def position(self) -> np.ndarray:
+        """``(x, y)`` in metres."""
+        return np.array([self.x, self.y])
+
+
+@dataclass(frozen=True)
 class AltitudeBand:
     """Altitudes (m above the GS take-off point) for operation and migration layers.
 
@@ -168,6 +200,24 @@ class Instance:
     origin: GeodeticOrigin | None = None
     description: str = ""
     source: str = field(default="<memory>", compare=False)
+    ground_stations: tuple[GroundStationSite, ...] = ()
+
+    @cached_property
+    def sites(self) -> tuple[GroundStationSite, ...]:
+        """The GS sites: those listed, or the one fixed GS at the origin (``ground_station``)."""
+        if self.ground_stations:
+            return self.ground_stations
+        return (GroundStationSite(GS_ID, 0.0, 0.0, self.ground_station),)
+
+    @property
+    def multi_gs(self) -> bool:
+        """Whether the instance lists its GS sites (more than the one GS at the origin)."""
+        return bool(self.ground_stations)
+
+    @cached_property
+    def site_index(self) -> dict[str, GroundStationSite]:
+        """GS sites by id."""
+        return {site.id: site for site in self.sites}
 
     @cached_property
     def sessions(self) -> tuple[Session, ...]:

@@ -124,6 +124,55 @@ class GroundStationSpec(pydantic.BaseModel):
     )
 
 
+class GroundStationSiteSpec(pydantic.BaseModel):
+    """One GS site of a multi-GS instance: where a GS UAV can reach the ground network."""
+
+    model_config = _STRICT
+    id: str = pydantic.Field(pattern=ID_PATTERN, description="unique id: letters, digits, _ -")
+    x: Annotated[Coordinate | None, _number_or_absent(minimum=-_XY, maximum=_XY)] = pydantic.Field(
+        default=None, description="metres east of the origin"
+    )
+    y: Annotated[Coordinate | None, _number_or_absent(minimum=-_XY, maximum=_XY)] = pydantic.Field(
+        default=None, description="metres north of the origin"
+    )
+    lat: Annotated[float | None, _number_or_absent(minimum=-90, maximum=90)] = pydantic.Field(
+        default=None, ge=-90, le=90, description="latitude, degrees (WGS84; needs origin)"
+    )
+    lon: Annotated[float | None, _number_or_absent(minimum=-180, maximum=180)] = pydantic.Field(
+        default=None, ge=-180, le=180, description="longitude, degrees (WGS84; needs origin)"
+    )
+    radios: RadioCount
+    offsets_deg: list[Angle] | None = pydantic.Field(
+        default=None,
+        description="mounting offsets of the radios, degrees; default equally spaced",
+    )
+    uplink_mbps: Annotated[
+        float | None, _number_or_absent(exclusiveMinimum=0, maximum=limits.MAX_UPLINK_MBPS)
+    ] = pydantic.Field(
+        default=None,
+        gt=0,
+        le=limits.MAX_UPLINK_MBPS,
+        description="capacity of its connection to the ground network, Mbps; default unlimited",
+    )
+    fixed: bool = pydantic.Field(
+        default=False, description="always used (true) or a candidate a method may choose"
+    )
+
+    _no_null = pydantic.field_validator("x", "y", "lat", "lon", "uplink_mbps", mode="before")(
+        _not_null
+    )
+
+    @pydantic.model_validator(mode="after")
+    def _one_position(self) -> GroundStationSiteSpec:
+        local = (self.x is not None, self.y is not None)
+        geodetic = (self.lat is not None, self.lon is not None)
+        if any(local) and any(geodetic):
+            raise ValueError("give the position as x and y, or as lat and lon, not both")
+        if not (all(local) or all(geodetic)):
+            raise ValueError("give the position as x and y, or as lat and lon")
+        return self
+
+
 class RelaySpec(pydantic.BaseModel):
     """The relay UAVs: all alike."""
 
@@ -251,11 +300,23 @@ class InstanceFile(pydantic.BaseModel):
     description: str = pydantic.Field(default="", max_length=limits.MAX_DESCRIPTION_LENGTH)
     origin: Origin | None = None
     radio_profile: Annotated[Any, pydantic.WithJsonSchema(PROFILE_REFERENCE_SCHEMA)]
-    ground_station: GroundStationSpec
+    ground_station: GroundStationSpec | None = pydantic.Field(
+        default=None, description="the one GS UAV, at the origin (or give ground_stations)"
+    )
+    ground_stations: list[GroundStationSiteSpec] | None = pydantic.Field(
+        default=None,
+        min_length=1,
+        max_length=limits.MAX_GROUND_STATIONS,
+        description="GS sites, fixed or candidates (instead of ground_station)",
+    )
     relays: RelaySpec
     applications: list[ApplicationSpec] = pydantic.Field(min_length=1)
     altitude: AltitudeSpec = pydantic.Field(default_factory=AltitudeSpec)
     flight: FlightSpec = pydantic.Field(default_factory=FlightSpec)
+
+    _no_null = pydantic.field_validator("ground_station", "ground_stations", mode="before")(
+        _not_null
+    )
 
     @pydantic.field_validator("name")
     @classmethod
@@ -265,8 +326,17 @@ class InstanceFile(pydantic.BaseModel):
         return name
 
 
+GS_FORMS = ("ground_station", "ground_stations")
+
+
 def instance_json_schema() -> dict[str, Any]:
     """The JSON Schema of instance files, generated from :class:`InstanceFile`."""
     schema = InstanceFile.model_json_schema(by_alias=True)
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
+    for key in GS_FORMS:  # given as an object or a list, or left out; never null
+        prop = schema["properties"][key]
+        (given,) = [a for a in prop.pop("anyOf") if a.get("type") != "null"]
+        prop.pop("default", None)
+        prop.update(given)
+    schema["oneOf"] = [{"required": [key]} for key in GS_FORMS]  # exactly one of the two
     return schema

@@ -44,12 +44,12 @@ from dataclasses import dataclass, field
 from typing import Literal, cast
 
 from skyhaul_opt.errors import InputError
+from skyhaul_opt.instance.geodesy import LocalFrame
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.migration.plan import YAW_RATE_DEG_S
 from skyhaul_opt.migration.plan_file import PlanFile, VehicleSpec
 from skyhaul_opt.missions.autopilot import DEFAULTS, AutopilotModel
 from skyhaul_opt.missions.flight import reach_times
-from skyhaul_opt.missions.geodesy import LocalFrame
 from skyhaul_opt.missions.items import (
     CONDITION_YAW,
     DO_CHANGE_SPEED,

@@ -14,7 +14,9 @@ from dataclasses import dataclass, field
 from typing import Literal, cast
 
 from skyhaul_opt.errors import InputError, SkyhaulError
+from skyhaul_opt.instance.geodesy import LocalFrame
 from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.instance.single_gs import require_single_gs
 from skyhaul_opt.migration.moves import depot_slots
 from skyhaul_opt.migration.plan_file import PlanFile
 from skyhaul_opt.migration.safety import check_separation
@@ -31,7 +33,6 @@ from skyhaul_opt.missions.build import (
     vehicle_mission,
 )
 from skyhaul_opt.missions.flight import LateAtBarrierError, flown_trajectory
-from skyhaul_opt.missions.geodesy import LocalFrame
 from skyhaul_opt.missions.items import NAV_LAND, NAV_TAKEOFF
 from skyhaul_opt.missions.qgc_plan import plan_document, plan_text
 from skyhaul_opt.missions.strict import ParsedItem, parse_plan, parse_rally, parse_wpl
@@ -319,6 +320,7 @@ def export_missions(
     >>> sorted(export.files), export.manifest["firmware"]
     (['APP1.plan', 'APP2.plan', 'GS.plan', 'new-R1.plan'], 'px4')
     """
+    require_single_gs(instance, "the mission export")
     options = options or MissionOptions()
     options.check()
     if not (math.isfinite(fence_margin_m) and fence_margin_m >= MIN_FENCE_MARGIN_M):

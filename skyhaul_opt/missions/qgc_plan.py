@@ -10,8 +10,8 @@ from __future__ import annotations
 import json
 import math
 
+from skyhaul_opt.instance.geodesy import LocalFrame
 from skyhaul_opt.missions.build import VehicleMission
-from skyhaul_opt.missions.geodesy import LocalFrame
 from skyhaul_opt.missions.items import rounded
 
 FIRMWARE_TYPE = {"ardupilot": 3, "px4": 12}  # MAV_AUTOPILOT_ARDUPILOTMEGA, MAV_AUTOPILOT_PX4

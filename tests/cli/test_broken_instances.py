@@ -1,9 +1,11 @@
 """Broken instance files through the ``skyhaul`` command line, in a process of its own.
 
 Every file in ``tests/data/broken/`` is ``instances/paper/exp1-near.json`` with exactly one
-defect, named after it. ``skyhaul solve`` must reject each with exit code 2, nothing on
-stdout and exactly one line on stderr, ``<file name>: <field path>: <problem>`` (no field path
-for whole-file problems), never a traceback.
+defect, named after it (the ``gs-*`` ones, and the applications beside or named after a second
+GS, start from its two-GS form: ``ground_stations`` with GS and GS2). ``skyhaul solve`` must
+reject each with exit code 2, nothing on stdout and exactly one line on stderr,
+``<file name>: <field path>: <problem>`` (no field path for whole-file problems), never a
+traceback.
 """
 
 from __future__ import annotations
@@ -106,6 +108,27 @@ EXPECTED: dict[str, tuple[str, str]] = {
     "operating-altitude-above-ceiling.json": (
         "altitude.operating_m",
         "must lie between floor_m (30) and ceiling_m (120), got 130",
+    ),
+    # multi-GS instances (ground_stations)
+    "gs-duplicate-id.json": ("ground_stations[1].id", 'duplicate id "GS"'),
+    "gs-inside-another-safety-distance.json": (
+        "ground_stations[1]",
+        "7.81 m from ground_stations[0] (GS), closer than the safety distance 10 m",
+    ),
+    "gs-fixed-zero-radios.json": ("ground_stations[0].radios", "must lie between 1 and 64, got 0"),
+    "gs-uplink-zero.json": ("ground_stations[1].uplink_mbps", "must be > 0, got 0"),
+    "gs-uplink-negative.json": ("ground_stations[1].uplink_mbps", "must be > 0, got -5"),
+    "application-beside-second-gs.json": (
+        "applications[0]",
+        "3.00 m from ground station GS2, closer than the safety distance 10 m",
+    ),
+    "application-id-of-a-gs.json": ("applications[0].id", '"GS2" is a ground station'),
+    "gs-both-forms.json": ("ground_stations", "give ground_station or ground_stations, not both"),
+    "gs-missing.json": ("ground_station", "missing (give ground_station or ground_stations)"),
+    "gs-empty-list.json": ("ground_stations", "must have at least 1 item(s), got 0"),
+    "gs-lat-lon-without-origin.json": (
+        "ground_stations[1].lat",
+        "a position in lat and lon needs the instance's origin",
     ),
 }
 

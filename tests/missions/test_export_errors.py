@@ -10,11 +10,11 @@ import pytest
 
 from skyhaul_opt.cli import main
 from skyhaul_opt.errors import InputError
+from skyhaul_opt.instance.geodesy import LocalFrame
 from skyhaul_opt.migration import plan_migration
 from skyhaul_opt.migration.plan_file import PlanFile, plan_document
 from skyhaul_opt.missions import Home, MissionOptions, export_missions, write_export
 from skyhaul_opt.missions.export import UnsafeExportError
-from skyhaul_opt.missions.geodesy import LocalFrame
 from skyhaul_opt.missions.items import NAV_DELAY, NAV_WAYPOINT
 
 PAPER = Path(__file__).resolve().parents[2] / "instances" / "paper"

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 from pyproj import Geod
 
+from skyhaul_opt.instance.geodesy import LocalFrame
 from skyhaul_opt.instance.model import GeodeticOrigin
-from skyhaul_opt.missions.geodesy import LocalFrame
 
 ORIGIN = GeodeticOrigin(40.3573, -74.6672, 30.0)
 
