@@ -23,6 +23,7 @@ from skyhaul_opt.errors import (
 )
 from skyhaul_opt.instance.feasibility import check_sessions_feasible
 from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.instance.single_gs import require_single_gs
 from skyhaul_opt.logs import MILP, PROGRESS
 from skyhaul_opt.method_runs import Hooks
 from skyhaul_opt.methods import DEFAULT_METHOD, METHODS, Method, get_method
@@ -155,6 +156,7 @@ def solve(
         raise InputError("<argument>", "target_lambda", f"must lie in [0, 1], got {target}")
     hooks = Hooks(progress=progress or PROGRESS.info, log=log or MILP.info, solver_log=solver_log)
     try:
+        require_single_gs(instance, f'method "{method}"')
         if entry.check is not None:
             entry.check(instance, params, limits)
         check_sessions_feasible(instance)

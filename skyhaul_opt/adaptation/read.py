@@ -33,6 +33,7 @@ from skyhaul_opt.fileio import read_source
 from skyhaul_opt.instance.build import instance_from_document, read_instance
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.instance.naming import relay_prefix
+from skyhaul_opt.instance.single_gs import require_single_gs
 from skyhaul_opt.validation import show_number, show_text, validate
 
 START_TOLERANCE_M = 1e-6
@@ -124,6 +125,7 @@ def scenario_from_document(
     """
     spec = validate(ScenarioFile, document, source)
     instance = _instance(spec.instance, source, Path(base_dir))
+    require_single_gs(instance, "the adaptation loop")
     duration = spec.duration_s
     tracks = {
         app: _track(app, waypoints, instance, duration, source)

@@ -13,6 +13,8 @@ Format::
      "metrics": {...}, "statistics": {...}}
 
 ``routes`` holds non-splittable sessions, ``flows`` split ones; a session is in one of them.
+A multi-GS instance's configuration lists the GS UAVs it uses as ``ground_stations`` (a list
+of poses, ids of the instance's sites) instead of ``ground_station``.
 Only ``configuration`` is required, so a hand-written configuration is a valid file. Yaws are
 written with :func:`~skyhaul_opt.geometry.degrees_exact`, so that a configuration survives a
 write and a read bit for bit.
@@ -61,7 +63,10 @@ class ConfigurationSpec(pydantic.BaseModel):
     """Positions, yaws and routes."""
 
     model_config = _STRICT
-    ground_station: PoseSpec
+    ground_station: PoseSpec | None = None
+    ground_stations: list[PoseSpec] | None = pydantic.Field(
+        default=None, min_length=1, max_length=limits.MAX_GROUND_STATIONS
+    )
     relays: list[PoseSpec] = pydantic.Field(default_factory=list)
     applications: list[PoseSpec]
     routes: dict[str, Annotated[list[str], pydantic.Field(min_length=2)]] = pydantic.Field(
@@ -101,11 +106,22 @@ def _pose_document(pose: NodePose) -> dict[str, Any]:
 
 def configuration_from_spec(spec: ConfigurationSpec, source: str) -> Configuration:
     """Build a configuration from its validated file model (ids must be unique)."""
-    if spec.ground_station.id != GS_ID:
-        problem = f'must be "{GS_ID}", got "{spec.ground_station.id}"'
-        raise InputError(source, "configuration.ground_station.id", problem)
-    seen = {GS_ID: "configuration.ground_station"}
-    for group in ("relays", "applications"):
+    if (spec.ground_station is None) == (spec.ground_stations is None):
+        problem = "give ground_station (one GS) or ground_stations (a multi-GS instance's)"
+        raise InputError(source, "configuration.ground_station", problem)
+    seen: dict[str, str] = {}
+    if spec.ground_station is not None:
+        if spec.ground_station.id != GS_ID:
+            problem = f'must be "{GS_ID}", got "{spec.ground_station.id}"'
+            raise InputError(source, "configuration.ground_station.id", problem)
+        stations = [spec.ground_station]
+        seen[GS_ID] = "configuration.ground_station"
+    else:
+        assert spec.ground_stations is not None
+        stations = spec.ground_stations
+    for group in ("ground_stations", "relays", "applications"):
+        if group == "ground_stations" and spec.ground_stations is None:
+            continue
         for index, pose in enumerate(getattr(spec, group)):
             where = f"configuration.{group}[{index}]"
             if pose.id in seen:
@@ -122,10 +138,11 @@ def configuration_from_spec(spec: ConfigurationSpec, source: str) -> Configurati
     for sid, shares in spec.flows.items():
         routes[sid] = tuple(PathShare(tuple(s.path), s.fraction) for s in shares)
     return Configuration(
-        ground_station=_pose(spec.ground_station),
+        ground_station=_pose(stations[0]),
         relays=tuple(_pose(p) for p in spec.relays),
         applications=tuple(_pose(p) for p in spec.applications),
         routes=routes,
+        other_ground_stations=tuple(_pose(p) for p in stations[1:]),
     )
 
 
@@ -138,8 +155,12 @@ def configuration_document(configuration: Configuration) -> dict[str, Any]:
             routes[sid] = list(shares[0].path)
         else:
             flows[sid] = [{"path": list(s.path), "fraction": s.fraction} for s in shares]
-    document: dict[str, Any] = {
-        "ground_station": _pose_document(configuration.ground_station),
+    document: dict[str, Any] = {}
+    if configuration.other_ground_stations or configuration.ground_station.id != GS_ID:
+        document["ground_stations"] = [_pose_document(p) for p in configuration.ground_stations]
+    else:
+        document["ground_station"] = _pose_document(configuration.ground_station)
+    document |= {
         "relays": [_pose_document(p) for p in configuration.relays],
         "applications": [_pose_document(p) for p in configuration.applications],
         "routes": routes,

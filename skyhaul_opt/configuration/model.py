@@ -61,19 +61,23 @@ class Configuration:
     Parameters
     ----------
     ground_station
-        The GS UAV (id ``"GS"``), at the origin.
+        The GS UAV: id ``"GS"`` at the origin on a single-GS instance; on a multi-GS
+        instance, the first GS the configuration uses.
     relays
         The deployed relay UAVs.
     applications
         The application UAVs, with the yaws the configuration gives them.
     routes
         For every session id, its paths; a non-splittable route is one path with fraction 1.
+    other_ground_stations
+        The further GS UAVs used on a multi-GS instance (one per chosen site).
     """
 
     ground_station: NodePose
     relays: tuple[NodePose, ...]
     applications: tuple[NodePose, ...]
     routes: Mapping[str, tuple[PathShare, ...]] = field(default_factory=dict)
+    other_ground_stations: tuple[NodePose, ...] = ()
 
     __hash__ = None  # type: ignore[assignment]  # routes is a mapping
 
@@ -89,11 +93,16 @@ class Configuration:
         routes = {sid: (PathShare(tuple(path), 1.0),) for sid, path in paths.items()}
         return cls(ground_station, tuple(relays), tuple(applications), routes)
 
+    @property
+    def ground_stations(self) -> tuple[NodePose, ...]:
+        """Every GS UAV the configuration uses."""
+        return (self.ground_station, *self.other_ground_stations)
+
     @cached_property
     def nodes(self) -> dict[str, NodePose]:
-        """Every UAV by id (GS, relays, applications)."""
+        """Every UAV by id (GSs, relays, applications)."""
         found = {self.ground_station.id: self.ground_station}
-        for node in (*self.relays, *self.applications):
+        for node in (*self.other_ground_stations, *self.relays, *self.applications):
             found.setdefault(node.id, node)
         return found
 

@@ -28,6 +28,7 @@ from skyhaul_opt.configuration.model import Configuration
 from skyhaul_opt.errors import InputError, SkyhaulError
 from skyhaul_opt.geometry import wrap_angle
 from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.instance.single_gs import require_single_gs
 from skyhaul_opt.migration.coloring import Colouring, colour_conflicts
 from skyhaul_opt.migration.conflicts import conflict_graph
 from skyhaul_opt.migration.moves import GROUND, Move, MovePlan, plan_moves
@@ -154,6 +155,7 @@ def plan_migration(
     >>> plan.safety.safe, len(plan.moves.moves), plan.layers_used
     (True, 4, [0, 1])
     """
+    require_single_gs(instance, "the migration planner")
     moves = plan_moves(instance, old, new, depot, matching)
     return schedule_moves(instance, moves, depot, matching, exact_limit)
 

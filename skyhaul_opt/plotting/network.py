@@ -112,7 +112,10 @@ def plot_network(
     size = 0.1 * extent
 
     # radios and sectors
-    _draw_radios(ax, configuration.ground_station, instance.ground_station, size, "black")
+    for gs in configuration.ground_stations:
+        site = instance.site_index.get(gs.id)
+        layout = instance.ground_station if site is None else site.radios
+        _draw_radios(ax, gs, layout, size, "black")
     for relay in configuration.relays:
         _draw_radios(ax, relay, instance.relay_radios, size, "tab:blue")
     for app in configuration.applications:
@@ -156,7 +159,7 @@ def plot_network(
 
     # UAV markers and labels
     groups = {
-        "gs": [configuration.ground_station],
+        "gs": list(configuration.ground_stations),
         "relay": list(configuration.relays),
         "app": list(configuration.applications),
     }

@@ -16,8 +16,10 @@ from skyhaul_opt.verifier.report import LinkReport
 
 def node_layout(instance: Instance, configuration: Configuration, node: str) -> RadioLayout:
     """The radio layout of a node of the configuration."""
-    if node == GS_ID:
+    if node == GS_ID and not instance.multi_gs:
         return instance.ground_station
+    if node in instance.site_index:
+        return instance.site_index[node].radios
     if node in instance.application_index:
         return APP_RADIOS
     return instance.relay_radios

@@ -33,23 +33,38 @@ def _number(value: float, digits: int = 1) -> str:
 
 
 def sessions_table(report: VerificationReport) -> str:
-    """Per session: demand, max-min fair throughput, satisfaction and route."""
+    """Per session: demand, max-min fair throughput, satisfaction, its GS(s) and route.
+
+    The GS column appears for multi-GS instances only.
+    """
     rows = []
     for s in report.sessions:
         route = " | ".join(
             "->".join(path) + ("" if fraction == 1.0 else f" ({fraction:.0%})")
             for path, fraction in s.paths
         )
-        rows.append(
-            [
-                s.id,
-                _number(s.demand),
-                _number(s.throughput),
-                f"{s.satisfaction:.1%}",
-                route + ("" if s.valid else "  [broken]"),
-            ]
-        )
-    header = ["session", "demand Mbps", "throughput Mbps", "satisfied", "route"]
+        row = [s.id, _number(s.demand), _number(s.throughput), f"{s.satisfaction:.1%}"]
+        if report.multi_gs:
+            row.append(",".join(dict.fromkeys(s.ground_stations)) or "-")
+        rows.append([*row, route + ("" if s.valid else "  [broken]")])
+    header = ["session", "demand Mbps", "throughput Mbps", "satisfied"]
+    header += ["GS"] * report.multi_gs + ["route"]
+    return table(header, rows, text_columns=2)
+
+
+def uplinks_table(report: VerificationReport) -> str:
+    """Per GS with a finite uplink: the traffic it must carry, its capacity, utilization."""
+    rows = [
+        [
+            u.ground_station,
+            _number(u.carried),
+            _number(u.capacity),
+            _number(u.utilization, 3),
+            "OVERLOADED" if u.overloaded else "ok",
+        ]
+        for u in report.uplinks
+    ]
+    header = ["GS uplink", "carried Mbps", "capacity Mbps", "utilization", "status"]
     return table(header, rows, text_columns=2)
 
 
@@ -106,5 +121,7 @@ def render_report(report: VerificationReport) -> str:
     parts = []
     if report.links:
         parts += ["links", links_table(report), "", "radios", radios_table(report), ""]
+    if report.uplinks:
+        parts += ["uplinks", uplinks_table(report), ""]
     parts += ["sessions", sessions_table(report), "", verdict(report)]
     return "\n".join(parts)

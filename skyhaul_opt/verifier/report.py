@@ -51,11 +51,27 @@ class RadioReport:
 
 
 @dataclass(frozen=True)
+class UplinkReport:
+    """One GS's connection to the ground network, when its capacity is finite.
+
+    ``carried`` is the traffic (Mbps) of every path ending (or, downstream, starting) at the
+    GS at full demand; ``utilization`` is ``carried / capacity``.
+    """
+
+    ground_station: str
+    carried: float
+    capacity: float
+    utilization: float
+    overloaded: bool = False
+
+
+@dataclass(frozen=True)
 class SessionReport:
-    """One session: its paths, and its max-min fair throughput.
+    """One session: its paths, its GS(s), and its max-min fair throughput.
 
     ``satisfaction`` is ``throughput / demand``; ``valid`` is false when a path is broken
-    (then the session carries nothing).
+    (then the session carries nothing). ``ground_stations`` are the GSs its paths end at
+    (start at, downstream), in path order.
     """
 
     id: str
@@ -64,6 +80,7 @@ class SessionReport:
     valid: bool
     throughput: float
     satisfaction: float
+    ground_stations: tuple[str, ...] = ()
 
 
 @dataclass
@@ -75,7 +92,8 @@ class VerificationReport:
     feasible
         True when there is no reason to reject the configuration.
     lam
-        The common satisfaction ``lambda = min(1, min over radios 1 / utilization)``.
+        The common satisfaction ``lambda = min(1, min over radios and GS uplinks
+        1 / utilization)``.
     target
         The target lambda the configuration was checked against.
     traffic_satisfaction
@@ -85,6 +103,10 @@ class VerificationReport:
         Every reason the configuration is infeasible.
     warnings
         Things worth knowing that do not make it infeasible (e.g. an unused relay).
+    uplinks
+        The GSs with a finite uplink and how much of it the routes need.
+    multi_gs
+        The instance lists GS sites: the metrics then name each session's GS(s).
     """
 
     feasible: bool
@@ -94,9 +116,11 @@ class VerificationReport:
     links: list[LinkReport] = field(default_factory=list)
     radios: list[RadioReport] = field(default_factory=list)
     sessions: list[SessionReport] = field(default_factory=list)
+    uplinks: list[UplinkReport] = field(default_factory=list)
     traffic_satisfaction: float | None = None
     reasons: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    multi_gs: bool = False
 
     def throughputs(self) -> dict[str, float]:
         """Max-min fair throughput (Mbps) per session id."""
@@ -113,4 +137,11 @@ class VerificationReport:
             "max_radio_utilization": max((r.utilization for r in self.radios), default=0.0),
             "throughput_mbps": self.throughputs(),
             "reasons": list(self.reasons),
+            **(self._multi_gs_metrics() if self.multi_gs else {}),
+        }
+
+    def _multi_gs_metrics(self) -> dict[str, object]:
+        return {
+            "ground_stations": {s.id: list(s.ground_stations) for s in self.sessions},
+            "uplink_utilization": {u.ground_station: u.utilization for u in self.uplinks},
         }

@@ -6,8 +6,11 @@ capacity model and the geometry; it never trusts a solver's own accounting.
 For a configuration, each link's load is the sum of the demands routed over it (either
 direction: the radios are half-duplex and time-share their links), each radio's utilization
 is the sum over its links of ``load / capacity``, and the common satisfaction is
-``lambda = min(1, min over radios 1 / utilization)``. Per session, the max-min fair
-throughput comes from progressive filling by LP (:mod:`.fairness`).
+``lambda = min(1, min over radios 1 / utilization)``. On a multi-GS instance a session may end
+at any GS the configuration uses (split sessions may end at several), and a GS with a finite
+``uplink_mbps`` is one more shared resource: its utilization is the traffic its paths bring
+over its uplink capacity, and ``lambda`` is at most its inverse too. Per session, the max-min
+fair throughput comes from progressive filling by LP (:mod:`.fairness`).
 
 A configuration is feasible when every UAV is where it must be, every route is a simple path
 from its source to its sink through deployed relays over links with positive capacity, no
@@ -22,10 +25,15 @@ import math
 import numpy as np
 
 from skyhaul_opt.configuration.model import Configuration
-from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.instance.model import Instance, Session
 from skyhaul_opt.verifier.fairness import max_min_fair
 from skyhaul_opt.verifier.links import evaluate_links, group_radios, zero_capacity_reason
-from skyhaul_opt.verifier.report import RadioReport, SessionReport, VerificationReport
+from skyhaul_opt.verifier.report import (
+    RadioReport,
+    SessionReport,
+    UplinkReport,
+    VerificationReport,
+)
 from skyhaul_opt.verifier.structure import duplicate_ids, placement_problems, route_problems
 from skyhaul_opt.verifier.tolerances import DEFAULT_TOLERANCES, Tolerances
 
@@ -79,11 +87,16 @@ def verify(
     if duplicated:
         # Positions are ambiguous: report the ids and evaluate nothing else.
         reasons = [f'id "{i}" is used by more than one UAV' for i in duplicated]
-        sessions = _sessions(
-            instance, configuration, [], [], {s.id for s in instance.sessions}, False, tolerances
-        )
+        everyone = {s.id for s in instance.sessions}
+        sessions = _sessions(instance, configuration, [], [], everyone, False, tolerances, [])
         return VerificationReport(
-            False, 0.0, target, configuration.relay_count, sessions=sessions, reasons=reasons
+            False,
+            0.0,
+            target,
+            configuration.relay_count,
+            sessions=sessions,
+            reasons=reasons,
+            multi_gs=instance.multi_gs,
         )
     reasons = placement_problems(instance, configuration, tolerances)
     problems, broken = route_problems(instance, configuration, tolerances)
@@ -110,12 +123,23 @@ def verify(
             reasons.append(
                 f"radio {radios[-1].label} is overloaded: utilization {utilization:.4f}{at}"
             )
-    worst = max((r.utilization for r in radios), default=0.0)
+    uplinks = _uplinks(instance, configuration, broken, target, tolerances)
+    for uplink in uplinks:
+        if uplink.overloaded:
+            at = f" at target {target:g}" if target != 1 else ""
+            reasons.append(
+                f"ground station {uplink.ground_station}'s uplink is overloaded:"
+                f" {uplink.carried:.1f} Mbps on {uplink.capacity:g} Mbps{at}"
+            )
+    utilizations = [r.utilization for r in radios] + [u.utilization for u in uplinks]
+    worst = max(utilizations, default=0.0)
     lam = 0.0 if broken else (1.0 if worst <= 0 else min(1.0, 1.0 / worst))
     if lam < target - tolerances.lambda_abs and not broken:
         reasons.append(f"lambda {lam:.6f} is below the target {target:g}")
 
-    sessions = _sessions(instance, configuration, links, radios, broken, fairness, tolerances)
+    sessions = _sessions(
+        instance, configuration, links, radios, broken, fairness, tolerances, uplinks
+    )
     satisfaction = None
     if fairness:
         total = sum(s.demand for s in sessions)
@@ -136,10 +160,40 @@ def verify(
         traffic_satisfaction=satisfaction,
         reasons=reasons,
         warnings=warnings,
+        uplinks=uplinks,
+        multi_gs=instance.multi_gs,
     )
 
 
-def _sessions(instance, configuration, links, radios, broken, fairness, tolerances):
+def _gs_end(session: Session, path: tuple[str, ...]) -> str:
+    """The GS a path of the session ends at (upstream) or starts from (downstream)."""
+    return path[-1] if session.direction == "upstream" else path[0]
+
+
+def _uplinks(instance, configuration, broken, target, tolerances) -> list[UplinkReport]:
+    """Per GS with a finite uplink: the traffic its sessions' paths bring at full demand."""
+    finite = {s.id: s.uplink for s in instance.sites if s.uplink is not None}
+    if not finite:
+        return []
+    carried = dict.fromkeys(finite, 0.0)
+    for session in instance.sessions:
+        if session.id in broken:
+            continue
+        for share in configuration.routes[session.id]:
+            end = _gs_end(session, share.path)
+            if end in carried:
+                carried[end] += session.demand * share.fraction
+    reports = []
+    for gs, capacity in finite.items():
+        if gs not in {n.id for n in configuration.ground_stations}:
+            continue
+        utilization = carried[gs] / capacity
+        overloaded = utilization * target > 1 + tolerances.utilization_abs
+        reports.append(UplinkReport(gs, carried[gs], capacity, utilization, overloaded))
+    return reports
+
+
+def _sessions(instance, configuration, links, radios, broken, fairness, tolerances, uplinks):
     valid = [s for s in instance.sessions if s.id not in broken]
     levels = {}
     if fairness and valid:
@@ -155,6 +209,16 @@ def _sessions(instance, configuration, links, radios, broken, fairness, toleranc
                     i = link_index[frozenset((u, v))]
                     for r in radio_of_link[i]:
                         load[r, k] += session.demand * share.fraction / links[i].capacity
+        if uplinks:  # each finite uplink is one more shared resource, like a radio
+            rows = np.zeros((len(uplinks), len(valid)))
+            row_of = {u.ground_station: i for i, u in enumerate(uplinks)}
+            for k, session in enumerate(valid):
+                for share in configuration.routes[session.id]:
+                    gs = _gs_end(session, share.path)
+                    if gs in row_of:
+                        capacity = uplinks[row_of[gs]].capacity
+                        rows[row_of[gs], k] += session.demand * share.fraction / capacity
+            load = np.vstack([load, rows])
         satisfaction = max_min_fair(load, tolerances.saturation_abs)
         levels = {s.id: float(x) for s, x in zip(valid, satisfaction, strict=True)}
     reports = []
@@ -169,6 +233,9 @@ def _sessions(instance, configuration, links, radios, broken, fairness, toleranc
                 valid=session.id not in broken,
                 throughput=level * session.demand,
                 satisfaction=level,
+                ground_stations=tuple(_gs_end(session, s.path) for s in shares)
+                if session.id not in broken
+                else (),
             )
         )
     return reports

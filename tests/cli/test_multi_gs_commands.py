@@ -1,0 +1,43 @@
+"""Multi-GS instances on the command line: verify reads and reports them; planners refuse them.
+
+Until issue 16's planners land, ``solve`` (every method) refuses a multi-GS instance with one
+line on ``ground_stations`` and exit 2, never a plan for the wrong network.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+TWO_CLUSTERS = ROOT / "instances" / "multi-gs" / "two-clusters.json"
+BOTH_GS = ROOT / "tests" / "data" / "multi_gs" / "two-clusters-both-gs.json"
+
+
+def test_verify_reports_each_sessions_gs_and_the_uplinks(skyhaul):
+    """``skyhaul verify``: exit 0, a GS column per session and the uplink table."""
+    result = skyhaul("verify", TWO_CLUSTERS, BOTH_GS)
+    assert result.returncode == 0, result.stderr
+    out = result.stdout
+    assert "uplinks" in out and "GS-EAST           600.0         1000.0        0.600  ok" in out
+    assert "B1->GS-EAST" in out and "FEASIBLE" in out
+    header = next(line for line in out.splitlines() if line.startswith("session "))
+    assert header.split() == [
+        "session",
+        "demand",
+        "Mbps",
+        "throughput",
+        "Mbps",
+        "satisfied",
+        "GS",
+        "route",
+    ]
+
+
+def test_solve_refuses_a_multi_gs_instance_in_one_line(skyhaul):
+    """``skyhaul solve``: exit 2, one line naming the file, ``ground_stations`` and the method."""
+    for method in ("two-step", "min-drone", "milp"):
+        result = skyhaul("solve", TWO_CLUSTERS, "--method", method)
+        assert result.returncode == 2 and result.stdout == ""
+        (line,) = result.stderr.splitlines()
+        assert line.startswith("two-clusters.json: ground_stations: ")
+        assert f'method "{method}" plans for one ground station at the origin' in line
