@@ -1,12 +1,12 @@
 """Bounds on the relay count and on lambda, and what each one is a bound for.
 
 - :func:`chain_lower_bound`, ``max_k ceil(r_k / max_range(T_k)) - 1``: a **rigorous lower bound
-  for the continuous problem**. Every link of session ``k``'s route carries ``T_k`` for a time
-  share of at most 1, so its capacity is at least ``T_k``, so it is no longer than the aligned
-  range ``max_range(T_k)`` (no yaw gives more than the aligned capacity). A route from an
-  application at distance ``r_k`` needs at least ``ceil(r_k / max_range(T_k))`` hops, hence one
-  relay fewer; relays may be shared between sessions, so the bound is the maximum over
-  sessions, not the sum.
+  for the continuous problem**, ``r_k`` the distance to the nearest GS site. Every link of
+  session ``k``'s route carries ``T_k`` for a time share of at most 1, so its capacity is at
+  least ``T_k``, so it is no longer than the aligned range ``max_range(T_k)`` (no yaw gives
+  more than the aligned capacity). A route from an application at distance ``r_k`` needs at
+  least ``ceil(r_k / max_range(T_k))`` hops, hence one relay fewer; relays may be shared
+  between sessions, so the bound is the maximum over sessions, not the sum.
 - The grid Steiner optimum (:func:`skyhaul_opt.formulations.steiner.grid_steiner`): the fewest
   relays on the MILP's candidate sites that connect every application within its aligned range,
   capacities ignored. A lower bound for the DCR MILP **on the same grid** (every DCR solution on
@@ -62,7 +62,7 @@ def chain_lower_bound(instance: Instance) -> int | None:
         reach = float(instance.profile.max_range(session.demand))
         if not math.isfinite(reach) or reach <= 0:
             return None
-        radius = instance.application_index[session.app].radius
+        radius = instance.gs_distance(session.app)  # every route ends at some GS
         # a relative tolerance keeps r = n * reach (exactly n hops) from rounding up
         hops = max(1, math.ceil(radius / reach - 1e-9))
         bound = max(bound, hops - 1)
@@ -218,6 +218,25 @@ class GsCapacityBound:
         return self.lam < target - tolerance
 
 
+def _sites_limits(instance: Instance, total: float) -> list[RadioLimit]:
+    """The GS parts of a multi-GS instance: all sites' radios together, all uplinks together.
+
+    Every path ends at one GS, so the GS links of all sites carry the total demand between
+    them (``lambda * total <= sum_s M_s C*``, no limit when a site is unlimited), and so do the
+    uplinks (``lambda * total <= sum of uplink_mbps``, no limit when one is unlimited).
+    """
+    sites = instance.sites
+    parts = []
+    if all(s.radios.count is not None for s in sites):
+        best = best_link_capacity(instance.profile, instance.flight.safety_distance, 2)
+        radios = sum(s.radios.count or 0 for s in sites)
+        parts.append(RadioLimit("gs radios (all sites)", radios, best, total))
+    if all(s.uplink is not None for s in sites):
+        uplinks = float(sum(s.uplink or 0.0 for s in sites))
+        parts.append(RadioLimit("gs uplinks (all sites)", 1, uplinks, total))
+    return parts
+
+
 def gs_capacity_bound(instance: Instance) -> GsCapacityBound:
     """An upper bound on ``lambda`` that no configuration exceeds.
 
@@ -265,7 +284,9 @@ def gs_capacity_bound(instance: Instance) -> GsCapacityBound:
     app_link = best_link_capacity(profile, shortest, 2)
     total = float(sum(s.demand for s in instance.sessions))
     parts = []
-    if gs.count is not None:
+    if instance.multi_gs:
+        parts += _sites_limits(instance, total)
+    elif gs.count is not None:
         parts.append(RadioLimit("gs radios", gs.count, first_hop, total))
     app_radios = APP_RADIOS.count or 1
     for app in instance.applications:
@@ -274,4 +295,8 @@ def gs_capacity_bound(instance: Instance) -> GsCapacityBound:
     limiting = min(parts, key=lambda p: p.lam, default=None)
     lam = limiting.lam if limiting is not None else math.inf
     name = limiting.name if limiting is not None and math.isfinite(lam) else "nothing"
-    return GsCapacityBound(lam, name, gs.count, first_hop, total, tuple(parts))
+    radios = gs.count
+    if instance.multi_gs:  # every site's radios together, or unlimited
+        counts = [s.radios.count for s in instance.sites]
+        radios = None if None in counts else sum(c or 0 for c in counts)
+    return GsCapacityBound(lam, name, radios, first_hop, total, tuple(parts))

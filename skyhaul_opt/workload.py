@@ -293,6 +293,6 @@ def chain_lower_bound_at(instance: Instance, target: float) -> float | None:
         reach = float(instance.profile.max_range(target * session.demand))
         if not (math.isfinite(reach) and reach > 0):
             return None
-        radius = instance.application_index[session.app].radius
+        radius = instance.gs_distance(session.app)  # every route ends at some GS
         best = max(best, math.ceil(min(radius / reach, 1e300) - 1e-9) - 1.0)
     return best

@@ -7,6 +7,7 @@ capacity bound (lambda) is never below a verified configuration's lambda.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -254,3 +255,19 @@ def test_no_verified_configuration_beats_the_gs_capacity_bound(
         assert report.lam <= bound.lam + 1e-9, (method, report.lam, bound.describe())
         assert not bound.proves_unreachable(report.lam)
     assert math.isfinite(bound.lam)
+
+
+def test_bounds_of_a_multi_gs_instance_count_every_site():
+    """two-clusters: chain bound 0 (each application beside a GS); the GS part sums all sites.
+
+    Both sites have 3 radios: lambda * 1200 Mbps <= 6 C*; and the relays-free configuration
+    with both GSs verifies, so the chain bound is met.
+    """
+    from skyhaul_opt import read_instance
+
+    root = Path(__file__).resolve().parents[1]
+    instance = read_instance(root / "instances" / "multi-gs" / "two-clusters.json")
+    assert chain_lower_bound(instance) == 0
+    bound = gs_capacity_bound(instance)
+    (gs_part,) = [p for p in bound.parts if p.name == "gs radios (all sites)"]
+    assert gs_part.radios == 6 and bound.gs_radios == 6 and gs_part.load == 1200.0

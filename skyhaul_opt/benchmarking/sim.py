@@ -18,6 +18,7 @@ from skyhaul_opt.benchmarking.runner import TaskResult
 from skyhaul_opt.benchmarking.tasks import run_method
 from skyhaul_opt.bounds import gs_capacity_bound
 from skyhaul_opt.instance import read_instance
+from skyhaul_opt.instance.single_gs import require_single_gs
 
 METHODS = ("steiner-mst", "maxcap", "air-part", "two-step")
 FIELDS = ("instance", "apps", "method", "status", "relays", "lambda", "satisfaction", "bound")
@@ -27,6 +28,7 @@ TIME_FIELDS = ("method", "seconds")
 def sim_task(path: Path) -> TaskResult:
     """The four methods of the paper's simulation on one instance."""
     instance = read_instance(path)
+    require_single_gs(instance, "skyhaul bench sim")
     bound = gs_capacity_bound(instance).lam
     rows, times = [], []
     for method in METHODS:

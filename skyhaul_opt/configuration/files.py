@@ -67,6 +67,15 @@ class ConfigurationSpec(pydantic.BaseModel):
     ground_stations: list[PoseSpec] | None = pydantic.Field(
         default=None, min_length=1, max_length=limits.MAX_GROUND_STATIONS
     )
+
+    @pydantic.field_validator("ground_station", "ground_stations", mode="before")
+    @classmethod
+    def _given_not_null(cls, value: Any, info: pydantic.ValidationInfo) -> Any:
+        if value is None:
+            kind = "an object" if info.field_name == "ground_station" else "an array"
+            raise ValueError(f"must be {kind}, got null")
+        return value
+
     relays: list[PoseSpec] = pydantic.Field(default_factory=list)
     applications: list[PoseSpec]
     routes: dict[str, Annotated[list[str], pydantic.Field(min_length=2)]] = pydantic.Field(
@@ -106,8 +115,11 @@ def _pose_document(pose: NodePose) -> dict[str, Any]:
 
 def configuration_from_spec(spec: ConfigurationSpec, source: str) -> Configuration:
     """Build a configuration from its validated file model (ids must be unique)."""
-    if (spec.ground_station is None) == (spec.ground_stations is None):
-        problem = "give ground_station (one GS) or ground_stations (a multi-GS instance's)"
+    if spec.ground_station is not None and spec.ground_stations is not None:
+        problem = "give ground_station or ground_stations, not both"
+        raise InputError(source, "configuration.ground_stations", problem)
+    if spec.ground_station is None and spec.ground_stations is None:
+        problem = "required field is missing (or ground_stations, on a multi-GS instance)"
         raise InputError(source, "configuration.ground_station", problem)
     seen: dict[str, str] = {}
     if spec.ground_station is not None:

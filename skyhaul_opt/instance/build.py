@@ -108,16 +108,20 @@ def instance_from_document(
     origin = None
     if spec.origin is not None:
         origin = GeodeticOrigin(spec.origin.lat, spec.origin.lon, spec.origin.amsl_m)
-    relays = _layout(spec.relays.radios, spec.relays.offsets_deg, source, "relays")
-    applications = tuple(_application(a, i, source) for i, a in enumerate(spec.applications))
     flight = FlightParameters(
         horizontal_speed=spec.flight.horizontal_speed_mps,
         climb_rate=spec.flight.climb_rate_mps,
         safety_distance=spec.flight.safety_distance_m,
     )
-    altitude = _altitude(spec.altitude, flight.safety_distance, source)
+    # the order of the checks is that of the sections: GS, relays, applications, altitude
     sites = _sites(spec, origin, flight.safety_distance, source)
     ground_station = sites[0].radios
+    relays = _layout(spec.relays.radios, spec.relays.offsets_deg, source, "relays")
+    single = spec.ground_stations is None
+    applications = tuple(
+        _application(a, i, source, single) for i, a in enumerate(spec.applications)
+    )
+    altitude = _altitude(spec.altitude, flight.safety_distance, source)
     _check_applications(spec.applications, applications, sites, flight.safety_distance, source)
     return Instance(
         name=spec.name,
@@ -147,7 +151,7 @@ def _sites(
         layout = _layout(
             spec.ground_station.radios, spec.ground_station.offsets_deg, source, "ground_station"
         )
-        return (GroundStationSite(GS_ID, 0.0, 0.0, layout),)
+        return (GroundStationSite(GS_ID, 0.0, 0.0, layout, fixed=True),)
     if spec.ground_stations is None:
         raise InputError(
             source, "ground_station", "missing (give ground_station or ground_stations)"
@@ -241,15 +245,19 @@ def _layout(radios: int | str, offsets_deg: list[float] | None, source: str, pat
     return RadioLayout(offsets)
 
 
-def _application(spec: ApplicationSpec, index: int, source: str) -> Application:
+def _application(spec: ApplicationSpec, index: int, source: str, single: bool) -> Application:
+    """The typed application; with the single GS form, never named or placed as the GS."""
     if spec.x is not None and spec.y is not None:
         x, y = spec.x, spec.y
     else:
         assert spec.r is not None and spec.theta_deg is not None
         theta = math.radians(spec.theta_deg)
         x, y = spec.r * math.cos(theta), spec.r * math.sin(theta)
-    if spec.id == GS_ID:
+    if single and spec.id == GS_ID:
         raise InputError(source, f"applications[{index}].id", f'"{GS_ID}" is the ground station')
+    if single and math.hypot(x, y) < COINCIDENT_M:
+        problem = "position coincides with the ground station at the origin"
+        raise InputError(source, f"applications[{index}]", problem)
     directions: tuple[Direction, ...] = (
         ("upstream", "downstream") if spec.direction == "both" else (spec.direction,)
     )
@@ -280,11 +288,8 @@ def _check_applications(
         for site in sites:
             gap = math.hypot(app.x - site.x, app.y - site.y)
             classic = len(sites) == 1 and site.id == GS_ID and site.x == site.y == 0.0
-            if gap < COINCIDENT_M:
-                where = (
-                    "the ground station at the origin" if classic else f"ground station {site.id}"
-                )
-                problem = f"position coincides with {where}"
+            if gap < COINCIDENT_M:  # the single form refused it in _application already
+                problem = f"position coincides with ground station {site.id}"
                 raise InputError(source, f"applications[{i}]", problem)
             if gap < safety_distance:
                 name = "the ground station" if classic else f"ground station {site.id}"

@@ -138,7 +138,7 @@ class GroundStationSite:
     y: float
     radios: RadioLayout
     uplink: float | None = None
-    fixed: bool = True
+    fixed: bool = False
 
     @property
     def position(self) -> np.ndarray:
@@ -207,7 +207,7 @@ class Instance:
         """The GS sites: those listed, or the one fixed GS at the origin (``ground_station``)."""
         if self.ground_stations:
             return self.ground_stations
-        return (GroundStationSite(GS_ID, 0.0, 0.0, self.ground_station),)
+        return (GroundStationSite(GS_ID, 0.0, 0.0, self.ground_station, fixed=True),)
 
     @property
     def multi_gs(self) -> bool:
@@ -218,6 +218,13 @@ class Instance:
     def site_index(self) -> dict[str, GroundStationSite]:
         """GS sites by id."""
         return {site.id: site for site in self.sites}
+
+    def gs_distance(self, app_id: str) -> float:
+        """Distance (m) from an application to its nearest GS site (the origin's GS, alone)."""
+        app = self.application_index[app_id]
+        if not self.ground_stations:
+            return app.radius
+        return min(math.hypot(app.x - s.x, app.y - s.y) for s in self.ground_stations)
 
     @cached_property
     def sessions(self) -> tuple[Session, ...]:

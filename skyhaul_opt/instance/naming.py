@@ -60,7 +60,7 @@ def relay_namer(instance: Instance) -> Callable[[int], str]:
     callable
         ``k -> prefix + str(k)``.
     """
-    prefix = relay_prefix(a.id for a in instance.applications)
+    prefix = relay_prefix([*(a.id for a in instance.applications), *instance.site_index])
 
     def name(number: int) -> str:
         return f"{prefix}{number}"

@@ -314,9 +314,13 @@ class InstanceFile(pydantic.BaseModel):
     altitude: AltitudeSpec = pydantic.Field(default_factory=AltitudeSpec)
     flight: FlightSpec = pydantic.Field(default_factory=FlightSpec)
 
-    _no_null = pydantic.field_validator("ground_station", "ground_stations", mode="before")(
-        _not_null
-    )
+    @pydantic.field_validator("ground_station", "ground_stations", mode="before")
+    @classmethod
+    def _given_not_null(cls, value: Any, info: pydantic.ValidationInfo) -> Any:
+        if value is None:
+            kind = "an object" if info.field_name == "ground_station" else "an array"
+            raise ValueError(f"must be {kind}, got null (leave the key out instead)")
+        return value
 
     @pydantic.field_validator("name")
     @classmethod

@@ -185,6 +185,26 @@ def plot_network(
             ),
         )
 
+    used = {g.id for g in configuration.ground_stations}
+    unused = [s for s in instance.ground_stations if s.id not in used]
+    if unused:  # candidate sites the configuration leaves out: hollow squares
+        ax.scatter(
+            [s.x for s in unused],
+            [s.y for s in unused],
+            marker="s",
+            facecolors="none",
+            edgecolors="black",
+            s=90,
+            zorder=5,
+        )
+        for site in unused:
+            ax.annotate(site.id, (site.x, site.y), xytext=(6, 6), textcoords="offset points")
+        handles.insert(
+            0,
+            Line2D([], [], ls="", marker="s", mfc="none", color="black", label="unused GS site"),
+        )
+        xy = np.vstack([xy, [[s.x, s.y] for s in unused]])
+
     centre = (xy.min(axis=0) + xy.max(axis=0)) / 2
     half = 0.5 * extent + 0.15 * extent
     ax.set_xlim(centre[0] - half, centre[0] + half)

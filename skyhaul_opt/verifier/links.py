@@ -18,7 +18,7 @@ def node_layout(instance: Instance, configuration: Configuration, node: str) -> 
     """The radio layout of a node of the configuration."""
     if node == GS_ID and not instance.multi_gs:
         return instance.ground_station
-    if node in instance.site_index:
+    if node in instance.site_index and any(g.id == node for g in configuration.ground_stations):
         return instance.site_index[node].radios
     if node in instance.application_index:
         return APP_RADIOS

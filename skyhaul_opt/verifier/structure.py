@@ -92,6 +92,9 @@ def _sites_problems(instance: Instance, configuration: Configuration, tol: Toler
     for site in instance.sites:
         if site.fixed and site.id not in used:
             problems.append(f"fixed ground station {site.id} is not in the configuration")
+    for node in (*configuration.relays, *configuration.applications):
+        if node.id in sites:
+            problems.append(f"{node.id} is the id of a ground-station site, not of a relay")
     return problems
 
 

@@ -195,3 +195,15 @@ def test_relabelling_and_reordering_the_sites_changes_no_verdict(clusters, names
     assert [u.utilization for u in after.uplinks] == pytest.approx(
         [u.utilization for u in before.uplinks]
     )
+
+
+def test_a_relay_may_not_take_the_id_of_a_site(clusters):
+    """A relay named like the unused candidate GS-EAST is refused, never given its radios."""
+    instance, configuration = clusters
+    west_only = dataclasses.replace(
+        configuration,
+        other_ground_stations=(),
+        relays=(NodePose("GS-EAST", 1500.0, 0.0),),
+    )
+    reasons = verify(instance, west_only).reasons
+    assert "GS-EAST is the id of a ground-station site, not of a relay" in reasons
