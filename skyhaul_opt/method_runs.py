@@ -146,6 +146,27 @@ def run_two_step(instance: Instance, target_lambda: float, params, limits, hooks
     return _radial(instance, target_lambda, params, limits, hooks, refine=params.refine)
 
 
+def run_two_step_assign(
+    instance: Instance, target_lambda: float, params, limits, hooks
+) -> SolverOutput:
+    """Two-step-assign: GS sites chosen greedily, each application to one, two-step per GS."""
+    from skyhaul_opt.heuristics.multi_gs.greedy import solve_two_step_assign
+
+    return _with_init_deploy(
+        lambda: solve_two_step_assign(
+            instance,
+            target_lambda,
+            yaw_step_deg=params.yaw_step_deg,
+            refine=params.refine,
+            gs_cost=params.gs_cost,
+            time_limit=params.time_limit,
+            progress=hooks.progress,
+            limits=limits,
+        ),
+        params,
+    )
+
+
 def run_air_part(instance: Instance, target_lambda: float, params, limits, hooks) -> SolverOutput:
     """Air-Part: the radial step alone."""
     return _radial(instance, target_lambda, params, limits, hooks, contract=False)

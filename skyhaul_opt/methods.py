@@ -30,6 +30,7 @@ from skyhaul_opt.heuristics.params import (
     MaxCapParams,
     MinDroneParams,
     SteinerMstParams,
+    TwoStepAssignParams,
     TwoStepParams,
 )
 from skyhaul_opt.instance.model import Instance
@@ -45,6 +46,7 @@ from skyhaul_opt.method_runs import (
     run_min_drone,
     run_steiner_mst,
     run_two_step,
+    run_two_step_assign,
 )
 from skyhaul_opt.params import Params
 from skyhaul_opt.statistics import (
@@ -89,6 +91,9 @@ class Method:
     exact
         Whether the method solves a program on a grid (the MILP and its Steiner bound)
         rather than being a heuristic or a baseline.
+    multi_gs
+        Whether the method plans for several ground stations (the others refuse multi-GS
+        instances before any work).
     """
 
     name: str
@@ -100,6 +105,7 @@ class Method:
     check: Callable[[Instance, Any, WorkLimits], None] | None = None
     prepare: Callable[..., Any] | None = None
     exact: bool = False
+    multi_gs: bool = False
 
     def maximizes_lambda(self, params: Params) -> bool:
         """Whether this run measures ``lambda`` instead of reaching a target with fewest relays."""
@@ -133,6 +139,15 @@ METHODS: dict[str, Method] = {
             AirPartParams,
             RadialStatistics,
             check=needs_two_radio_relays("air-part"),
+        ),
+        Method(
+            "two-step-assign",
+            "beyond the paper, several GSs: candidate GSs added greedily, each application to"
+            " one GS, two-step per GS",
+            run_two_step_assign,
+            TwoStepAssignParams,
+            check=needs_two_radio_relays("two-step-assign"),
+            multi_gs=True,
         ),
         Method(
             "maxcap",

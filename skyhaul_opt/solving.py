@@ -156,7 +156,8 @@ def solve(
         raise InputError("<argument>", "target_lambda", f"must lie in [0, 1], got {target}")
     hooks = Hooks(progress=progress or PROGRESS.info, log=log or MILP.info, solver_log=solver_log)
     try:
-        require_single_gs(instance, f'method "{method}"')
+        if not entry.multi_gs:
+            require_single_gs(instance, f'method "{method}"')
         if entry.check is not None:
             entry.check(instance, params, limits)
         check_sessions_feasible(instance)

@@ -27,15 +27,21 @@ from skyhaul_opt.benchmarking.runner import TaskResult
 from skyhaul_opt.benchmarking.tasks import MethodRun, run_method
 from skyhaul_opt.bounds import chain_lower_bound
 from skyhaul_opt.instance import read_instance
+from skyhaul_opt.instance.single_gs import require_single_gs
 from skyhaul_opt.methods import METHODS
 
-# every heuristic and baseline of the registry, in its order: those that minimize relays at
-# lambda = 1 (two-step, air-part, maxcap, lns), then those that measure their lambda
+# every single-GS heuristic and baseline of the registry, in its order: those that minimize
+# relays at lambda = 1 (two-step, air-part, maxcap, lns), then those that measure their lambda.
+# The multi-GS methods are left out: on the single-GS suites two-step-assign is two-step.
 MIN_RELAY_METHODS = tuple(
-    m.name for m in METHODS.values() if not m.exact and not m.maximizes_lambda(m.params())
+    m.name
+    for m in METHODS.values()
+    if not m.exact and not m.multi_gs and not m.maximizes_lambda(m.params())
 )
 MEASURING_METHODS = tuple(
-    m.name for m in METHODS.values() if not m.exact and m.maximizes_lambda(m.params())
+    m.name
+    for m in METHODS.values()
+    if not m.exact and not m.multi_gs and m.maximizes_lambda(m.params())
 )
 FIELDS = (
     "instance",
@@ -79,6 +85,7 @@ def _gap(run: MethodRun, milp: MethodRun) -> tuple[int | None, float | None, boo
 def gap_task(path: Path, parameters: GapParameters) -> TaskResult:
     """All methods, the seeded MILP and the bounds on one instance."""
     instance = read_instance(path)
+    require_single_gs(instance, "skyhaul bench gap")
     runs = [run_method(instance, m, 1.0) for m in MIN_RELAY_METHODS]
     runs += [run_method(instance, m) for m in MEASURING_METHODS]
     seeds = tuple(r.configuration for r in runs if r.configuration is not None)

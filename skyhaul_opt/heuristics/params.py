@@ -86,6 +86,28 @@ class TwoStepParams(Params):
 
 
 @dataclass(frozen=True)
+class TwoStepAssignParams(Params):
+    """Parameters of ``two-step-assign`` (several GSs: each application to one, two-step per GS)."""
+
+    yaw_step_deg: float = yaw_step_deg()
+    init_deploy: str = init_deploy()
+    refine: bool = parameter(
+        True,
+        help="contract also at refined points between the paper's candidate points",
+        negated=True,
+        flag_help="contract only at the paper's candidate points",
+    )
+    gs_cost: float = parameter(
+        0.0,
+        help="what using a candidate ground station costs, in relays (0: only relays count)",
+        unit="relays",
+        minimum=0.0,
+        maximum=float(limits.MAX_FLEET),
+    )
+    time_limit: float | None = time_limit(None, "try no further candidate ground station")
+
+
+@dataclass(frozen=True)
 class AirPartParams(Params):
     """Parameters of ``air-part`` (the radial step alone, the paper's Air-Part baseline)."""
 

@@ -1,7 +1,7 @@
-"""Multi-GS instances on the command line: verify reads and reports them; planners refuse them.
+"""Multi-GS instances on the command line: verify reports them, two-step-assign solves them.
 
-Until issue 16's planners land, ``solve`` (every method) refuses a multi-GS instance with one
-line on ``ground_stations`` and exit 2, never a plan for the wrong network.
+The methods that plan for one GS refuse a multi-GS instance with one line on
+``ground_stations`` and exit 2, never a plan for the wrong network.
 """
 
 from __future__ import annotations
@@ -41,3 +41,14 @@ def test_solve_refuses_a_multi_gs_instance_in_one_line(skyhaul):
         (line,) = result.stderr.splitlines()
         assert line.startswith("two-clusters.json: ground_stations: ")
         assert f'method "{method}" plans for one ground station at the origin' in line
+
+
+def test_two_step_assign_solves_and_writes_a_multi_gs_solution(skyhaul, tmp_path):
+    """``--method two-step-assign``: exit 0, both GSs in the file, and it verifies as written."""
+    out = tmp_path / "s.json"
+    result = skyhaul("solve", TWO_CLUSTERS, "--method", "two-step-assign", "-o", out)
+    assert result.returncode == 0, result.stderr
+    assert "relays    0" in result.stdout
+    assert '"ground_stations"' in out.read_text()
+    check = skyhaul("verify", TWO_CLUSTERS, out)
+    assert check.returncode == 0 and "FEASIBLE" in check.stdout
