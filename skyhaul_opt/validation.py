@@ -87,6 +87,21 @@ def json_type_name(value: Any) -> str:
     return type(value).__name__
 
 
+def refuse_null(kinds: dict[str, str], hint: str = "") -> Any:
+    """A pydantic validator: the optional sections ``kinds`` are given or left out, never null.
+
+    ``kinds`` maps each field name to what it must be (``"an object"``, ``"an array"``); the
+    error says so, followed by ``hint``.
+    """
+
+    def check(value: Any, info: pydantic.ValidationInfo) -> Any:
+        if value is None:
+            raise ValueError(f"must be {kinds[str(info.field_name)]}, got null{hint}")
+        return value
+
+    return pydantic.field_validator(*kinds, mode="before")(check)
+
+
 def show_value(value: Any) -> str:
     """Short rendering of an offending value in JSON notation."""
     if isinstance(value, float) and value != value:

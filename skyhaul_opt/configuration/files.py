@@ -36,7 +36,7 @@ from skyhaul_opt.fileio import dumps_json, read_json
 from skyhaul_opt.geometry import degrees_exact
 from skyhaul_opt.instance.model import GS_ID
 from skyhaul_opt.safe_output import atomic_write_text
-from skyhaul_opt.validation import ID_PATTERN, finite_everywhere, validate
+from skyhaul_opt.validation import ID_PATTERN, finite_everywhere, refuse_null, validate
 
 _STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
 
@@ -68,13 +68,7 @@ class ConfigurationSpec(pydantic.BaseModel):
         default=None, min_length=1, max_length=limits.MAX_GROUND_STATIONS
     )
 
-    @pydantic.field_validator("ground_station", "ground_stations", mode="before")
-    @classmethod
-    def _given_not_null(cls, value: Any, info: pydantic.ValidationInfo) -> Any:
-        if value is None:
-            kind = "an object" if info.field_name == "ground_station" else "an array"
-            raise ValueError(f"must be {kind}, got null")
-        return value
+    _no_null_gs = refuse_null({"ground_station": "an object", "ground_stations": "an array"})
 
     relays: list[PoseSpec] = pydantic.Field(default_factory=list)
     applications: list[PoseSpec]

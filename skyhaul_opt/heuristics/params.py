@@ -66,6 +66,16 @@ def time_limit(default: float | None, what: str) -> Any:
     )
 
 
+def refine() -> Any:
+    """The angular step's refined contraction points (two-step and two-step-assign)."""
+    return parameter(
+        True,
+        help="contract also at refined points between the paper's candidate points",
+        negated=True,
+        flag_help="contract only at the paper's candidate points",
+    )
+
+
 SEARCH_STOPS = "stop the search then and return the best verified configuration found"
 
 
@@ -76,12 +86,7 @@ class TwoStepParams(Params):
     budget: int | None = budget()
     yaw_step_deg: float = yaw_step_deg()
     init_deploy: str = init_deploy()
-    refine: bool = parameter(
-        True,
-        help="contract also at refined points between the paper's candidate points",
-        negated=True,
-        flag_help="contract only at the paper's candidate points",
-    )
+    refine: bool = refine()
     time_limit: float | None = time_limit(None, SEARCH_STOPS)
 
 
@@ -91,12 +96,7 @@ class TwoStepAssignParams(Params):
 
     yaw_step_deg: float = yaw_step_deg()
     init_deploy: str = init_deploy()
-    refine: bool = parameter(
-        True,
-        help="contract also at refined points between the paper's candidate points",
-        negated=True,
-        flag_help="contract only at the paper's candidate points",
-    )
+    refine: bool = refine()
     gs_cost: float = parameter(
         0.0,
         help="what using a candidate ground station costs, in relays (0: only relays count)",

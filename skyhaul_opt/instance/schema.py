@@ -14,11 +14,12 @@ import pydantic
 
 from skyhaul_opt import limits
 from skyhaul_opt.capacity.profile_file import ProfileSpec
-from skyhaul_opt.validation import ID_PATTERN, show_value
+from skyhaul_opt.validation import ID_PATTERN, refuse_null, show_value
 
 _STRICT = pydantic.ConfigDict(extra="forbid", strict=True, allow_inf_nan=False)
 
 MAX_RADIOS = 64
+GS_SECTIONS = {"ground_station": "an object", "ground_stations": "an array"}
 
 
 def _radio_count(value: Any) -> Any:
@@ -314,13 +315,7 @@ class InstanceFile(pydantic.BaseModel):
     altitude: AltitudeSpec = pydantic.Field(default_factory=AltitudeSpec)
     flight: FlightSpec = pydantic.Field(default_factory=FlightSpec)
 
-    @pydantic.field_validator("ground_station", "ground_stations", mode="before")
-    @classmethod
-    def _given_not_null(cls, value: Any, info: pydantic.ValidationInfo) -> Any:
-        if value is None:
-            kind = "an object" if info.field_name == "ground_station" else "an array"
-            raise ValueError(f"must be {kind}, got null (leave the key out instead)")
-        return value
+    _no_null_gs = refuse_null(GS_SECTIONS, " (leave the key out instead)")
 
     @pydantic.field_validator("name")
     @classmethod
@@ -330,7 +325,7 @@ class InstanceFile(pydantic.BaseModel):
         return name
 
 
-GS_FORMS = ("ground_station", "ground_stations")
+GS_FORMS = tuple(GS_SECTIONS)
 
 
 def instance_json_schema() -> dict[str, Any]:
