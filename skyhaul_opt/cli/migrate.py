@@ -43,9 +43,10 @@ def register(commands: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--depot",
         type=point,
-        default=(0.0, 0.0),
+        default=None,
         metavar="X,Y",
-        help="ground point (m) where extra relays launch or land (default 0,0)",
+        help="ground point (m) where extra relays launch or land (default: the GS take-off"
+        " point 0,0; with several GSs, the depot of the GS in use the matching prefers)",
     )
     parser.add_argument(
         "--matching",
@@ -80,6 +81,18 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _gs_lines(plan) -> list[str]:
+    """With several GSs (not from the ground): which GS UAVs launch or land at their sites."""
+    stations = [m for m in plan.moves.moves if m.role == "gs"]
+    if len(stations) < 2 or all(m.start_on_ground for m in stations):
+        return []
+    return [
+        f"gs          {m.vehicle} {'launches' if m.start_on_ground else 'lands'} at its site"
+        for m in stations
+        if m.start_on_ground or m.end_on_ground
+    ]
+
+
 def _summary(plan, output: str) -> list[str]:
     """The plan in a few lines."""
     relays = plan.moves.relay_moves
@@ -91,6 +104,7 @@ def _summary(plan, output: str) -> list[str]:
     lines = [
         f"moves       {len(moved)} relays ({launched} launch, {landed} land),"
         f" {len(apps)} applications",
+        *_gs_lines(plan),
         f"bottleneck  {plan.moves.matching.bottleneck:.1f} m (total"
         f" {plan.moves.matching.total:.1f} m, {plan.moves.method})",
         f"layers      {plan.colouring.colours} ({layers}; {plan.colouring.method})",

@@ -9,6 +9,8 @@ counter-clockwise), skipping every point within 1.5 safety distances of a positi
 configuration (the GS included) or of a slot already taken: a vehicle climbing or landing at a
 slot passes through the operating altitude, so no UAV may hover above or beside it. Application
 UAVs keep their identity (their moves are given by the two configurations); the GS UAV stays.
+With several GSs, each GS's depot offers slots and the GS UAVs launch or land at their sites
+(:mod:`.ground_stations`).
 """
 
 from __future__ import annotations
@@ -20,53 +22,14 @@ import numpy as np
 
 from skyhaul_opt.configuration.model import Configuration, NodePose
 from skyhaul_opt.errors import InputError
-from skyhaul_opt.instance.model import GS_ID, Instance
+from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.migration.ground_stations import depots_of, gs_moves, site_of, with_dummies
 from skyhaul_opt.migration.matching import Matching, distances, m2bm
+from skyhaul_opt.migration.move import Move
+
+__all__ = ["GROUND", "Move", "MovePlan", "depot_slots", "plan_moves", "relief_moves"]
 
 GROUND = 0.0
-
-
-@dataclass(frozen=True)
-class Move:
-    """One vehicle's move.
-
-    Attributes
-    ----------
-    vehicle
-        Vehicle id: the old relay id for a relay already flying, ``new-<id>`` for a launch,
-        the application id, or ``GS``.
-    role
-        ``"relay"``, ``"application"`` or ``"gs"``.
-    start, end
-        ``(x, y)`` in metres.
-    start_on_ground, end_on_ground
-        Launch from, or return to, a depot slot.
-    yaw_start, yaw_end
-        Yaws (radians) before and after.
-    from_id, to_id
-        The node ids in the old and new configurations (``None`` at the depot).
-    """
-
-    vehicle: str
-    role: str
-    start: tuple[float, float]
-    end: tuple[float, float]
-    start_on_ground: bool = False
-    end_on_ground: bool = False
-    yaw_start: float = 0.0
-    yaw_end: float = 0.0
-    from_id: str | None = None
-    to_id: str | None = None
-
-    @property
-    def length(self) -> float:
-        """Horizontal distance flown (m)."""
-        return math.dist(self.start, self.end)
-
-    @property
-    def moves(self) -> bool:
-        """Whether the vehicle leaves its place (horizontally, or to or from the ground)."""
-        return self.length > 1e-9 or self.start_on_ground or self.end_on_ground
 
 
 SLOT_CLEARANCE = 1.5  # safety distances between a slot and any UAV position or other slot
@@ -141,7 +104,7 @@ def plan_moves(
     instance: Instance,
     old: Configuration | None,
     new: Configuration,
-    depot: tuple[float, float] = (0.0, 0.0),
+    depot: tuple[float, float] | None = None,
     method: str = "threshold",
     keep: frozenset[str] = frozenset(),
 ) -> MovePlan:
@@ -157,7 +120,9 @@ def plan_moves(
     new
         The configuration to reach.
     depot
-        Ground point that extra relays launch from or return to.
+        Ground point that extra relays launch from or return to; ``None``: the GS take-off
+        point, or with several GSs, the depot of whichever GS in use (its site) the matching
+        prefers (:mod:`.ground_stations`).
     method
         ``"threshold"`` (fast) or ``"paper"`` for the bottleneck pass.
     keep
@@ -179,21 +144,37 @@ def plan_moves(
     launches = max(0, len(new_relays) - len(old_relays))
     returns = max(0, len(old_relays) - len(new_relays))
     launch_apps = old is None
-    slot_count = launches + returns + (len(new.applications) if launch_apps else 0)
-    occupied = [(0.0, 0.0)]  # the GS
+    depots = [depot] if depot is not None else depots_of(instance, new)
+    occupied = [
+        site_of(instance, g.id, g) for c in (old, new) if c is not None for g in c.ground_stations
+    ]
     for configuration in (old, new):
         if configuration is not None:
             occupied += [(n.x, n.y) for n in (*configuration.relays, *configuration.applications)]
-    slots = depot_slots(instance, depot, slot_count, occupied)
-    launch_slots, return_slots = slots[:launches], slots[launches : launches + returns]
-    app_slots = slots[launches + returns :]
+    # every depot offers slots for all the launches and returns; an application launching
+    # from the ground takes a slot at the depot nearest its position
+    home = [
+        min(range(len(depots)), key=lambda k: math.dist(depots[k], (a.x, a.y)))
+        for a in new.applications
+    ]
+    launch_slots: list[tuple[float, float]] = []
+    return_slots: list[tuple[float, float]] = []
+    app_slot: dict[int, tuple[float, float]] = {}
+    for k, point in enumerate(depots):
+        mine = [i for i, h in enumerate(home) if h == k] if launch_apps else []
+        slots = depot_slots(instance, point, launches + returns + len(mine), occupied)
+        occupied += slots
+        launch_slots += slots[:launches]
+        return_slots += slots[launches : launches + returns]
+        app_slot.update(zip(mine, slots[launches + returns :], strict=True))
 
     sources = [(r.x, r.y) for r in old_relays] + launch_slots
     targets = [(r.x, r.y) for r in new_relays] + return_slots
     cost = distances(np.array(sources).reshape(-1, 2), np.array(targets).reshape(-1, 2))
-    matching = m2bm(cost, method)
+    square, n_sources, n_targets = with_dummies(cost, len(old_relays), len(new_relays))
+    matching = m2bm(square, method)
 
-    taken = {GS_ID} | {
+    taken = {g.id for c in (old, new) if c is not None for g in c.ground_stations} | {
         n.id
         for configuration in (old, new)
         if configuration is not None
@@ -201,6 +182,8 @@ def plan_moves(
     }
     moves: list[Move] = []
     for i, j in enumerate(matching.target):
+        if i >= n_sources or j >= n_targets:
+            continue  # a dummy and the slot it leaves unused
         start_pose: NodePose | None = old_relays[i] if i < len(old_relays) else None
         end_pose: NodePose | None = new_relays[j] if j < len(new_relays) else None
         if start_pose is not None:
@@ -230,7 +213,7 @@ def plan_moves(
     old_apps = {a.id: a for a in old.applications} if old is not None else {}
     for k, app in enumerate(new.applications):
         before = old_apps.get(app.id)
-        start = (before.x, before.y) if before is not None else app_slots[k]
+        start = (before.x, before.y) if before is not None else app_slot[k]
         moves.append(
             Move(
                 vehicle=app.id,
@@ -244,20 +227,7 @@ def plan_moves(
                 to_id=app.id,
             )
         )
-    gs_old = old.ground_station if old is not None else new.ground_station
-    moves.append(
-        Move(
-            vehicle=GS_ID,
-            role="gs",
-            start=(0.0, 0.0),
-            end=(0.0, 0.0),
-            start_on_ground=old is None,
-            yaw_start=gs_old.yaw,
-            yaw_end=new.ground_station.yaw,
-            from_id=GS_ID,
-            to_id=GS_ID,
-        )
-    )
+    moves += gs_moves(instance, old, new)
     return MovePlan(moves, matching, method)
 
 

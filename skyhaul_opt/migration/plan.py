@@ -28,9 +28,9 @@ from skyhaul_opt.configuration.model import Configuration
 from skyhaul_opt.errors import InputError, SkyhaulError
 from skyhaul_opt.geometry import wrap_angle
 from skyhaul_opt.instance.model import Instance
-from skyhaul_opt.instance.single_gs import require_single_gs
 from skyhaul_opt.migration.coloring import Colouring, colour_conflicts
 from skyhaul_opt.migration.conflicts import conflict_graph
+from skyhaul_opt.migration.ground_stations import above_gs_columns
 from skyhaul_opt.migration.moves import GROUND, Move, MovePlan, plan_moves
 from skyhaul_opt.migration.safety import SafetyReport, check_separation
 
@@ -132,11 +132,14 @@ def plan_migration(
     instance: Instance,
     old: Configuration | None,
     new: Configuration,
-    depot: tuple[float, float] = (0.0, 0.0),
+    depot: tuple[float, float] | None = None,
     matching: str = "threshold",
     exact_limit: int = 60,
 ) -> MigrationPlan:
     """Plan a collision-free migration from ``old`` to ``new`` (``old=None``: from the ground).
+
+    ``depot`` is where extra relays launch or land; ``None``: the GS take-off point, or with
+    several GSs, the depot of the GS in use that the matching prefers.
 
     Raises
     ------
@@ -155,15 +158,16 @@ def plan_migration(
     >>> plan.safety.safe, len(plan.moves.moves), plan.layers_used
     (True, 4, [0, 1])
     """
-    require_single_gs(instance, "the migration planner")
     moves = plan_moves(instance, old, new, depot, matching)
+    if depot is None and not instance.multi_gs:
+        depot = (0.0, 0.0)  # the one GS's take-off point, as plan files have always said
     return schedule_moves(instance, moves, depot, matching, exact_limit)
 
 
 def schedule_moves(
     instance: Instance,
     moves: MovePlan,
-    depot: tuple[float, float] = (0.0, 0.0),
+    depot: tuple[float, float] | None = (0.0, 0.0),
     matching: str = "threshold",
     exact_limit: int = 60,
 ) -> MigrationPlan:
@@ -190,6 +194,7 @@ def schedule_moves(
     colouring = colour_conflicts(conflicts, exact_limit=exact_limit)
     layers = layer_sequence(instance, colouring.colours)
     layer_of = {id(m): layers[c] for m, c in zip(conflicts.moves, colouring.colour, strict=True)}
+    layer_of = above_gs_columns(instance, moves.moves, layer_of)
 
     operating = band.operating
     altitude = {}
@@ -244,7 +249,7 @@ def schedule_moves(
         safety=report,
         operating_altitude=operating,
         parameters={
-            "depot": list(depot),
+            "depot": None if depot is None else list(depot),
             "matching": matching,
             "exact_limit": exact_limit,
             "yaw_rate_deg_s": YAW_RATE_DEG_S,

@@ -16,7 +16,6 @@ from typing import Literal, cast
 from skyhaul_opt.errors import InputError, SkyhaulError
 from skyhaul_opt.instance.geodesy import LocalFrame
 from skyhaul_opt.instance.model import Instance
-from skyhaul_opt.instance.single_gs import require_single_gs
 from skyhaul_opt.migration.moves import depot_slots
 from skyhaul_opt.migration.plan_file import PlanFile
 from skyhaul_opt.migration.safety import check_separation
@@ -208,9 +207,17 @@ def rally_slots(plan: PlanFile, instance: Instance) -> dict[str, tuple[float, fl
             slots[v.id] = (v.end.x, v.end.y)
     occupied = [(0.0, 0.0)]
     occupied += [(e.x, e.y) for v in plan.vehicles for e in (v.start, v.end)]
-    rest = [v.id for v in plan.vehicles if v.id not in slots]
-    found = depot_slots(instance, (0.0, 0.0), len(rest), occupied)
-    slots.update(zip(rest, found, strict=True))
+    # each other vehicle's slot is on the rings of its nearest GS (the one GS: the origin)
+    depots = [(v.end.x, v.end.y) for v in plan.vehicles if v.role == "gs"] or [(0.0, 0.0)]
+    nearest: dict[tuple[float, float], list[str]] = {d: [] for d in depots}
+    for v in plan.vehicles:
+        if v.id not in slots:
+            here = (v.end.x, v.end.y)
+            nearest[min(depots, key=lambda d: math.dist(d, here))].append(v.id)
+    for depot, rest in nearest.items():
+        found = depot_slots(instance, depot, len(rest), occupied)
+        occupied += found
+        slots.update(zip(rest, found, strict=True))
     return slots
 
 
@@ -320,7 +327,6 @@ def export_missions(
     >>> sorted(export.files), export.manifest["firmware"]
     (['APP1.plan', 'APP2.plan', 'GS.plan', 'new-R1.plan'], 'px4')
     """
-    require_single_gs(instance, "the mission export")
     options = options or MissionOptions()
     options.check()
     if not (math.isfinite(fence_margin_m) and fence_margin_m >= MIN_FENCE_MARGIN_M):

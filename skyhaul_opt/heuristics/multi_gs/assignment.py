@@ -26,6 +26,7 @@ from skyhaul_opt.bounds import best_link_capacity
 from skyhaul_opt.instance.model import GroundStationSite, Instance
 
 TIE_BREAK_PER_M = 1e-6
+ASSIGNMENT_TIME_LIMIT_S = 60.0
 
 
 def chain_cost(instance: Instance, app_id: str, site: GroundStationSite, target: float) -> float:
@@ -90,6 +91,9 @@ def assign_applications(
         constraints=constraints,
         integrality=np.ones(n * m),
         bounds=Bounds(np.zeros(n * m), upper),
+        # proven optimal, so that the tie-break to the nearer GS holds; a few hundred
+        # binaries, which HiGHS settles in milliseconds (time_limit only bounds a pathology)
+        options={"mip_rel_gap": 0.0, "time_limit": ASSIGNMENT_TIME_LIMIT_S},
     )
     if not found.success or found.x is None:
         return None
