@@ -110,18 +110,14 @@ def _max_speed(trajectory):
     return float(np.max(np.linalg.norm(steps[:, 1:], axis=1) / steps[:, 0]))
 
 
-@pytest.mark.parametrize("seed", range(40))
-def test_exact_minimum_agrees_with_dense_sampling(seed):
-    """Random trajectories: each pair's exact minimum is <= the sampled one and within its error.
+def _assert_exact_against_sampling(trajectories, report, distance):
+    """Each reported pair's minimum is never beaten by dense sampling and within its error.
 
-    With the safety distance set huge, every pair is reported with its closest approach. Dense
-    sampling (positions_at on 4001 instants, covering the holds before and after each span)
-    can never beat the exact minimum, and misses it by at most the sampling step times the two
-    vehicles' top speeds. The reported instant must give the reported distance.
+    ``distance(a, b)`` is the distance of positions ``a`` and ``b`` (rows) the checker means.
+    Sampling covers 4001 instants with the holds before and after each span; it misses the
+    exact minimum by at most the step times the two vehicles' top speeds. The reported
+    instant must give the reported distance.
     """
-    rng = np.random.default_rng(seed)
-    trajectories = {f"V{k}": _random_trajectory(rng) for k in range(int(rng.integers(2, 6)))}
-    report = check_separation(trajectories, safety=1e9)
     names = sorted(trajectories)
     assert len(report.violations) == len(names) * (len(names) - 1) // 2
     samples = np.linspace(-1.0, 21.0, 4001)
@@ -129,14 +125,27 @@ def test_exact_minimum_agrees_with_dense_sampling(seed):
     positions = {n: positions_at(t, samples) for n, t in trajectories.items()}
     for violation in report.violations:
         first, second = trajectories[violation.first], trajectories[violation.second]
-        sampled = np.linalg.norm(positions[violation.first] - positions[violation.second], axis=1)
+        sampled = distance(positions[violation.first], positions[violation.second])
         slack = (_max_speed(first) + _max_speed(second)) * step / 2
         assert violation.distance <= sampled.min() + 1e-9
         assert sampled.min() <= violation.distance + slack + 1e-9
         at = np.array([violation.time])
-        here = np.linalg.norm(positions_at(first, at) - positions_at(second, at))
-        assert here == pytest.approx(violation.distance, abs=1e-9)
+        here = distance(positions_at(first, at), positions_at(second, at))
+        assert here[0] == pytest.approx(violation.distance, abs=1e-9)
     assert report.min_separation == pytest.approx(min(v.distance for v in report.violations))
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_exact_minimum_agrees_with_dense_sampling(seed):
+    """Random trajectories: each pair's exact minimum is <= the sampled one and within its error.
+
+    With the safety distance set huge, every pair is reported with its closest approach, and
+    dense sampling of the 3-D distance never beats it (:func:`_assert_exact_against_sampling`).
+    """
+    rng = np.random.default_rng(seed)
+    trajectories = {f"V{k}": _random_trajectory(rng) for k in range(int(rng.integers(2, 6)))}
+    report = check_separation(trajectories, safety=1e9)
+    _assert_exact_against_sampling(trajectories, report, lambda a, b: np.linalg.norm(a - b, axis=1))
 
 
 def test_a_vehicle_that_has_arrived_still_counts_while_it_holds():
@@ -241,28 +250,15 @@ def test_the_altitude_margin_stays_exact_against_dense_sampling(seed):
     The shrunk vertical distance has kinks where the true one crosses +-2 e, inside intervals;
     the checker splits there. Dense sampling of the worst case (each vehicle moved 2 e towards
     the other, vertically) never beats the exact minimum and misses it by at most the sampling
-    step times the top speeds; the reported instant gives the reported distance.
+    step times the top speeds.
     """
     rng = np.random.default_rng([seed, 15])
     error = float(rng.uniform(0.5, 4.0))
     trajectories = {f"V{k}": _random_trajectory(rng) for k in range(int(rng.integers(2, 6)))}
     report = check_separation(trajectories, safety=1e9, altitude_error=error)
-    names = sorted(trajectories)
-    assert len(report.violations) == len(names) * (len(names) - 1) // 2
-    samples = np.linspace(-1.0, 21.0, 4001)
-    step = samples[1] - samples[0]
-    positions = {n: positions_at(t, samples) for n, t in trajectories.items()}
-    for violation in report.violations:
-        first, second = trajectories[violation.first], trajectories[violation.second]
-        sampled = _worst_case_distance(
-            positions[violation.first], positions[violation.second], error
-        )
-        slack = (_max_speed(first) + _max_speed(second)) * step / 2
-        assert violation.distance <= sampled.min() + 1e-9
-        assert sampled.min() <= violation.distance + slack + 1e-9
-        at = np.array([violation.time])
-        here = _worst_case_distance(positions_at(first, at), positions_at(second, at), error)
-        assert here[0] == pytest.approx(violation.distance, abs=1e-9)
+    _assert_exact_against_sampling(
+        trajectories, report, lambda a, b: _worst_case_distance(a, b, error)
+    )
 
 
 def test_a_negative_altitude_error_is_refused():
