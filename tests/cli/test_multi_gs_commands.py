@@ -1,4 +1,4 @@
-"""Multi-GS instances on the command line: verify reports them, two-step-assign solves them.
+"""Multi-GS instances on the command line: verify, two-step-assign, migrate, export-mission.
 
 The methods that plan for one GS refuse a multi-GS instance with one line on
 ``ground_stations`` and exit 2, never a plan for the wrong network.
@@ -52,3 +52,24 @@ def test_two_step_assign_solves_and_writes_a_multi_gs_solution(skyhaul, tmp_path
     assert '"ground_stations"' in out.read_text()
     check = skyhaul("verify", TWO_CLUSTERS, out)
     assert check.returncode == 0 and "FEASIBLE" in check.stdout
+
+
+def test_migrate_and_export_between_gs_sets(skyhaul, tmp_path):
+    """From the fixed GS alone to both GSs on the command line: plan, then a mission per UAV.
+
+    ``migrate`` says that GS-EAST launches at its site; ``export-mission`` writes a file for
+    each of the 33 vehicles, both GS UAVs among them.
+    """
+    west, both = tmp_path / "west.json", tmp_path / "both.json"
+    for out, extra in ((west, ["--gs-cost", "1000"]), (both, [])):
+        solved = skyhaul("solve", TWO_CLUSTERS, "--method", "two-step-assign", *extra, "-o", out)
+        assert solved.returncode == 0, solved.stderr
+    plan = tmp_path / "plan.json"
+    migrated = skyhaul("migrate", TWO_CLUSTERS, west, both, "-o", plan)
+    assert migrated.returncode == 0, migrated.stderr
+    assert "gs          GS-EAST launches at its site" in migrated.stdout
+    assert "27 land" in migrated.stdout
+    exported = skyhaul("export-mission", TWO_CLUSTERS, plan, "--out", tmp_path / "missions")
+    assert exported.returncode == 0, exported.stderr
+    files = sorted(p.name for p in (tmp_path / "missions").iterdir())
+    assert {"GS.plan", "GS-EAST.plan", "missions.json"} <= set(files) and len(files) == 34
