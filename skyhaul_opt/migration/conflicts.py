@@ -8,36 +8,64 @@ distance of its track; those moves are marked, and they may not use the operatin
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
-
-import numpy as np
 
 from skyhaul_opt.migration.moves import Move
 
 
+def _point_segment(px, py, pz, ax, ay, az, dx, dy, dz) -> float:
+    """Distance from point ``p`` to the segment from ``a`` along ``d`` (scalars: hot path)."""
+    length = dx * dx + dy * dy + dz * dz
+    t = 0.0
+    if length > 0.0:
+        t = min(max(((px - ax) * dx + (py - ay) * dy + (pz - az) * dz) / length, 0.0), 1.0)
+    return math.sqrt((ax + t * dx - px) ** 2 + (ay + t * dy - py) ** 2 + (az + t * dz - pz) ** 2)
+
+
+def _xyz(point) -> tuple[float, float, float]:
+    return (float(point[0]), float(point[1]), float(point[2]) if len(point) > 2 else 0.0)
+
+
 def segment_distance(p1, p2, q1, q2) -> float:
-    """Smallest distance between the segments ``p1 p2`` and ``q1 q2`` (2-D or 3-D)."""
-    p1, p2, q1, q2 = (np.asarray(v, dtype=float) for v in (p1, p2, q1, q2))
-    d1, d2, r = p2 - p1, q2 - q1, p1 - q1
-    a, e, f = float(d1 @ d1), float(d2 @ d2), float(d2 @ r)
-    if a <= 1e-18 and e <= 1e-18:
-        return float(np.linalg.norm(r))
-    if a <= 1e-18:
-        s, t = 0.0, min(max(f / e, 0.0), 1.0)
-    else:
-        c = float(d1 @ r)
-        if e <= 1e-18:
-            s, t = min(max(-c / a, 0.0), 1.0), 0.0
-        else:
-            b = float(d1 @ d2)
-            denom = a * e - b * b
-            s = min(max((b * f - c * e) / denom, 0.0), 1.0) if denom > 1e-18 else 0.0
-            t = (b * s + f) / e
-            if t < 0.0:
-                s, t = min(max(-c / a, 0.0), 1.0), 0.0
-            elif t > 1.0:
-                s, t = min(max((b - c) / a, 0.0), 1.0), 1.0
-    return float(np.linalg.norm(p1 + d1 * s - (q1 + d2 * t)))
+    """Smallest distance between the segments ``p1 p2`` and ``q1 q2`` (2-D or 3-D).
+
+    The least of the four endpoint-to-segment distances and, for segments that are not
+    parallel, the distance at the closest pair of the two lines, clamped into both segments.
+    Every candidate is the distance of two actual points of the segments, so the result never
+    falls below the true minimum; it is the true minimum when that lies at an endpoint, and
+    the line solution otherwise (well conditioned unless the segments are nearly parallel, and
+    then the minimum is at an endpoint or the segments cross). Plain floats: this runs for
+    every pair of moves.
+    """
+    (px, py, pz), (qx, qy, qz) = _xyz(p1), _xyz(q1)
+    p2x, p2y, p2z = _xyz(p2)
+    q2x, q2y, q2z = _xyz(q2)
+    ux, uy, uz = p2x - px, p2y - py, p2z - pz
+    vx, vy, vz = q2x - qx, q2y - qy, q2z - qz
+    best = min(
+        _point_segment(px, py, pz, qx, qy, qz, vx, vy, vz),
+        _point_segment(p2x, p2y, p2z, qx, qy, qz, vx, vy, vz),
+        _point_segment(qx, qy, qz, px, py, pz, ux, uy, uz),
+        _point_segment(q2x, q2y, q2z, px, py, pz, ux, uy, uz),
+    )
+    a = ux * ux + uy * uy + uz * uz
+    e = vx * vx + vy * vy + vz * vz
+    b = ux * vx + uy * vy + uz * vz
+    denom = a * e - b * b  # = a e sin^2 of the angle between them
+    if a > 0.0 and e > 0.0 and denom > 0.0:
+        rx, ry, rz = px - qx, py - qy, pz - qz
+        c = ux * rx + uy * ry + uz * rz
+        f = vx * rx + vy * ry + vz * rz
+        s = min(max((b * f - c * e) / denom, 0.0), 1.0)
+        t = min(max((a * f - b * c) / denom, 0.0), 1.0)
+        gap = math.sqrt(
+            (px + s * ux - qx - t * vx) ** 2
+            + (py + s * uy - qy - t * vy) ** 2
+            + (pz + s * uz - qz - t * vz) ** 2
+        )
+        best = min(best, gap)
+    return best
 
 
 @dataclass

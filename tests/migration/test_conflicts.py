@@ -141,3 +141,24 @@ def test_conflict_graph_matches_pairwise_reference_distances(seed):
     for a, b in expected:
         assert b in adjacency[a] and a in adjacency[b]
     assert sum(len(n) for n in adjacency) == 2 * len(expected)
+
+
+@pytest.mark.parametrize(
+    ("p1", "p2", "q1", "q2", "expected"),
+    [
+        # a 1.2e-7 m segment touching another: short is not parallel (it once gave 0.0078)
+        ((0.0, 0.0), (0.0, 1.192092896e-07), (0.0, 0.0), (0.0078125, 0.0), 0.0),
+        ((0.0078125, 0.0), (0.0, 0.0), (0.0, 1.192092896e-07), (0.0, 0.0), 0.0),
+        # the short segment's far end is the closest point (it once gave the near end's)
+        ((0.0, 0.0), (0.0, 1.192092896e-07), (0.0, 0.0625), (0.0078125, 0.0), None),
+        # 1e-6 rad apart, sharing an end: nearly parallel, still exact
+        ((0.0, 0.0), (0.0, -2.0), (0.0, 0.0), (1e-05, -11.0), 0.0),
+    ],
+)
+def test_short_and_nearly_parallel_segments_found_by_hypothesis(p1, p2, q1, q2, expected):
+    """Cases hypothesis found: both argument orders equal the endpoint reference."""
+    reference = reference_distance_2d(p1, p2, q1, q2)
+    if expected is not None:
+        assert reference == expected
+    for args in ((p1, p2, q1, q2), (q2, q1, p2, p1)):
+        assert segment_distance(*args) == pytest.approx(reference, abs=1e-12)
