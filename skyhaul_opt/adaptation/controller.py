@@ -7,7 +7,8 @@ application is re-tasked; a lost relay triggers one too. It first tries a yaw-on
 the verifier gives at least ``repair_lambda``; otherwise it rebuilds the affected applications'
 own chains, every other UAV staying put (:mod:`.chain_repair`, beyond the paper; adopted at
 ``repair_lambda`` too), and otherwise re-plans in full with the chosen method. Every move is
-planned as a migration (M2BM with altitude layers, safety-checked).
+planned as a migration (M2BM with altitude layers, safety-checked). The repairs themselves
+are in :mod:`.repairs` and :mod:`.chain_repair`; this module decides.
 
 :func:`decide` takes the loop's state and one observation and returns a :class:`Decision`
 with the next state; it reads no clock and writes nothing, so the replay drives it on the
@@ -22,26 +23,30 @@ and "Performance Monitoring and Adaptation".
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping
 from dataclasses import dataclass
 
 from skyhaul_opt.adaptation.chain_repair import chain_repair
 from skyhaul_opt.adaptation.params import ControllerParams
+from skyhaul_opt.adaptation.repairs import (
+    Observation,
+    affected_sessions,
+    full_replan,
+    intact,
+    replan_target,
+    worst_satisfaction,
+    yaw_repair,
+)
 from skyhaul_opt.adaptation.world import crowding
 from skyhaul_opt.configuration.model import Configuration
-from skyhaul_opt.errors import InputError, SkyhaulError
-from skyhaul_opt.heuristics.orient_all import orient_configuration
-from skyhaul_opt.instance.model import GS_ID, Instance
+from skyhaul_opt.errors import InputError
 from skyhaul_opt.methods import METHODS
 from skyhaul_opt.migration.moves import relief_moves
 from skyhaul_opt.migration.plan import (
     MigrationPlan,
     UnsafePlanError,
-    plan_migration,
     schedule_moves,
 )
-from skyhaul_opt.solving import solve
-from skyhaul_opt.verifier import VerificationReport, verify
+from skyhaul_opt.verifier import VerificationReport
 
 LAMBDA_SLACK = 1e-9  # a re-plan must beat the active lambda by more than this to be adopted
 # after a re-plan found nothing better, trigger (a) waits until the worst session is this much
@@ -50,23 +55,6 @@ LAMBDA_SLACK = 1e-9  # a re-plan must beat the active lambda by more than this t
 RETRY_DROP = 0.02
 RETRY_S = 60.0  # ... or until this long has passed (a lost path is never left for good)
 MIN_SURPLUS = 2  # relays: one extra relay is not worth a fleet-wide migration
-
-
-@dataclass(frozen=True)
-class Observation:
-    """What the loop sees at ``t_s``.
-
-    The active configuration (applications where they are), the instance of the moment, the
-    verifier's report of the one on the other, each relay's battery (share of a full one, by
-    relay id; empty without battery facts) and the charged spares at the depot.
-    """
-
-    t_s: float
-    instance: Instance
-    configuration: Configuration
-    report: VerificationReport
-    energy: Mapping[str, float] = dataclasses.field(default_factory=dict)
-    spares: int = 0
 
 
 @dataclass(frozen=True)
@@ -140,106 +128,6 @@ class Decision:
     report: VerificationReport | None = None
     plan: MigrationPlan | None = None
     note: str = ""
-
-
-def worst_satisfaction(report: VerificationReport) -> float:
-    """The lowest session satisfaction (max-min fair throughput over demand)."""
-    return min((s.satisfaction for s in report.sessions), default=1.0)
-
-
-def affected_sessions(report: VerificationReport, threshold: float) -> list[str]:
-    """Sessions whose satisfaction is below ``threshold``."""
-    return [s.id for s in report.sessions if s.satisfaction < threshold - 1e-12]
-
-
-def _carriers(configuration: Configuration, sessions: list[str]) -> set[str]:
-    """Every UAV on a path of one of ``sessions``."""
-    return {
-        node
-        for sid in sessions
-        for share in configuration.routes.get(sid, ())
-        for node in share.path
-    }
-
-
-def _intact(observation: Observation) -> bool:
-    """Whether every UAV on the routes is there (not after a lost relay)."""
-    configuration, instance = observation.configuration, observation.instance
-    present = {GS_ID, *(r.id for r in configuration.relays), *instance.application_index}
-    return _carriers(configuration, list(configuration.routes)) <= present
-
-
-def yaw_repair(
-    observation: Observation, sessions: list[str]
-) -> tuple[Configuration, VerificationReport] | None:
-    """Solve_Orient on the UAVs that carry ``sessions``; the others keep their yaws.
-
-    Returns
-    -------
-    tuple or None
-        The repaired configuration and its report, or ``None`` when the routes need a UAV that
-        is gone (a lost relay: only a re-plan helps).
-    """
-    configuration, instance = observation.configuration, observation.instance
-    if not _intact(observation):
-        return None
-    oriented = orient_configuration(instance, list(configuration.relays), configuration.routes)
-    carriers = _carriers(configuration, sessions)
-    old = {p.id: p.yaw for p in (configuration.ground_station, *configuration.relays)}
-    old.update({p.id: p.yaw for p in configuration.applications})
-
-    def kept(pose):
-        return pose if pose.id in carriers else dataclasses.replace(pose, yaw=old[pose.id])
-
-    repaired = Configuration(
-        kept(oriented.ground_station),
-        tuple(kept(r) for r in oriented.relays),
-        tuple(kept(a) for a in oriented.applications),
-        oriented.routes,
-    )
-    return repaired, verify(instance, repaired, target=0.0)
-
-
-def replan_target(method: str, params: ControllerParams) -> float | None:
-    """The target of a re-plan: ``replan_target``, or the method's own for fixed-budget ones.
-
-    MinDrone places no relay and maximizes ``lambda``: it has no target to meet.
-    """
-    return None if METHODS[method].measures_lambda else params.replan_target
-
-
-def full_replan(
-    observation: Observation, params: ControllerParams
-) -> tuple[Configuration, VerificationReport, MigrationPlan] | str:
-    """A new configuration from the chosen method, and the migration to it.
-
-    Returns
-    -------
-    tuple or str
-        The configuration (verified by :func:`skyhaul_opt.solve`, and checked again at the
-        instance of the moment for its placements), its report and the safety-checked
-        migration plan; otherwise one line saying why there is none: the method found no
-        configuration, or refused the instance of the moment, or no safe migration starts
-        from where the UAVs are (e.g. an application has flown within the safety distance of
-        a relay: the loop does not steer relays out of its way yet).
-    """
-    crowded = crowding(observation.instance)
-    if crowded is not None:
-        return f"no configuration is placeable while {crowded}"
-    try:
-        result = solve(observation.instance, params.method, replan_target(params.method, params))
-    except SkyhaulError as error:
-        return f"{params.method} refused the instance now: {error}"
-    if result.configuration is None:
-        return f"{params.method} finds no configuration"
-    report = verify(observation.instance, result.configuration, target=0.0)
-    if not report.feasible:
-        return f"{params.method}'s configuration is not placeable now: {report.reasons[0]}"
-    try:
-        plan = plan_migration(observation.instance, observation.configuration, result.configuration)
-    except (UnsafePlanError, InputError) as error:
-        return f"no safe migration: {error}"
-    return result.configuration, report, plan
 
 
 def _trigger(state: LoopState, observation: Observation, params: ControllerParams):
@@ -337,7 +225,7 @@ def _chain_repair(trigger, state, observation, params, sessions) -> Decision | N
     """A chain repair reaching ``repair_lambda``, as a decision (``None``: there is none)."""
     if not params.chain_repair or METHODS[params.method].measures_lambda:
         return None  # MinDrone (or a fixed budget) places no relay of its own choosing
-    if not _intact(observation) or crowding(observation.instance) is not None:
+    if not intact(observation) or crowding(observation.instance) is not None:
         return None
     repaired = chain_repair(
         observation.instance,
@@ -435,3 +323,16 @@ def decide(state: LoopState, observation: Observation, params: ControllerParams)
         waiting, immediate=pending, kept_at=worst, retry_at=retry, refusals=refusals
     )
     return Decision("keep", trigger, kept, note=why)
+
+
+__all__ = [
+    "Decision",
+    "LoopState",
+    "Observation",
+    "affected_sessions",
+    "decide",
+    "full_replan",
+    "replan_target",
+    "worst_satisfaction",
+    "yaw_repair",
+]
