@@ -57,18 +57,18 @@ def gs_moves(instance: Instance, old: Configuration | None, new: Configuration) 
     moves = []
     for gid, end in after.items():
         start = before.get(gid)
-        launched = start is None
         here = site_of(instance, gid, end)
+        from_id = None if start is None and old is not None else gid  # a launch mid-migration
         moves.append(
             Move(
-                vehicle=gid,
-                role="gs",
-                start=here,
-                end=here,
-                start_on_ground=launched,
-                yaw_start=end.yaw if start is None else start.yaw,
+                gid,
+                "gs",
+                here,
+                here,
+                start_on_ground=start is None,
+                yaw_start=(start or end).yaw,
                 yaw_end=end.yaw,
-                from_id=gid if old is None or not launched else None,
+                from_id=from_id,
                 to_id=gid,
             )
         )
@@ -77,10 +77,10 @@ def gs_moves(instance: Instance, old: Configuration | None, new: Configuration) 
             here = site_of(instance, gid, start)
             moves.append(
                 Move(
-                    vehicle=gid,
-                    role="gs",
-                    start=here,
-                    end=here,
+                    gid,
+                    "gs",
+                    here,
+                    here,
                     end_on_ground=True,
                     yaw_start=start.yaw,
                     yaw_end=start.yaw,
