@@ -156,7 +156,9 @@ def min_total_at_bottleneck(cost: np.ndarray, bottleneck: float) -> Matching:
     n = len(cost)
     if n == 0:
         return Matching(np.zeros(0, int), 0.0, 0.0)
-    allowed = np.where(cost <= bottleneck * (1 + 1e-12) + 1e-12, cost, np.inf)
+    # exact: the bottleneck is an entry of ``cost`` (the longest edge of a matching), so no
+    # tolerance is needed, and one would admit edges a hair longer than the bottleneck
+    allowed = np.where(cost <= bottleneck, cost, np.inf)
     rows, cols = linear_sum_assignment(allowed)
     return _matching(cost, cols[np.argsort(rows)])
 

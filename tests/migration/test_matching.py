@@ -225,3 +225,16 @@ def test_an_unknown_matching_method_is_refused():
     cost = distances(np.array([[0.0, 0.0], [1.0, 0.0]]), np.array([[0.0, 1.0], [1.0, 1.0]]))
     with pytest.raises(ValueError, match="hungarian"):
         m2bm(cost, method="hungarian")
+
+
+def test_the_second_pass_admits_no_edge_a_hair_over_the_bottleneck():
+    """Hypothesis' case: sources 1e-5 m apart, targets 7 m apart.
+
+    The bottleneck is 7 (cross matching, total 7.00001); the straight matching's long edge is
+    7.000000000007, a relative 1e-12 over it. A tolerance once admitted that edge and returned a
+    matching above the bottleneck; the second pass now keeps edges <= the bottleneck exactly.
+    """
+    cost = distances(np.array([[0.0, 0.0], [0.0, 1e-5]]), np.array([[0.0, 0.0], [7.0, 0.0]]))
+    matching = m2bm(cost)
+    assert matching.bottleneck == 7.0 and matching.target.tolist() == [1, 0]
+    assert matching.total == pytest.approx(7.00001, abs=1e-12)
