@@ -235,6 +235,7 @@ def run_milp(instance: Instance, target_lambda: float, params, limits, hooks) ->
         write_model=params.write_model,
         relay_limit=params.relay_limit,
         lower_bounds=params.lower_bounds,
+        gs_cost=params.gs_cost,
         report=hooks.log,
         limits=limits,
     )
@@ -243,6 +244,9 @@ def run_milp(instance: Instance, target_lambda: float, params, limits, hooks) ->
 
 def milp_seeds(instance: Instance, target_lambda: float, params, hooks: Hooks, solve):
     """The MILP's parameters with MinDrone's and two-step's configurations added as seeds.
+
+    On a multi-GS instance the seed is two-step-assign's (minimum relays only; MinDrone and
+    two-step plan for one GS).
 
     Both run through ``solve`` (:func:`skyhaul_opt.solving.solve`), so that they are checked (a
     one-radio relay instance gets no two-step seed instead of a crash), bounded by the work
@@ -267,6 +271,9 @@ def milp_seeds(instance: Instance, target_lambda: float, params, hooks: Hooks, s
             },
         ),
     )
+    if instance.multi_gs:  # two-step-assign has no budget variant: no seed then
+        assign = {"gs_cost": params.gs_cost, "time_limit": params.time_limit}
+        runs = () if params.budget is not None else (("two-step-assign", target_lambda, assign),)
     for method, target, keywords in runs:
         # a method refusing the instance (a work limit, one-radio relays) gives no seed
         with contextlib.suppress(SkyhaulError):

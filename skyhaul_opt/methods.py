@@ -189,6 +189,7 @@ METHODS: dict[str, Method] = {
             MilpStatistics,
             prepare=milp_seeds,
             exact=True,
+            multi_gs=True,
         ),
         Method(
             "milp-steiner",

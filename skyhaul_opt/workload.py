@@ -193,13 +193,19 @@ def grid_points_estimate(instance: Instance, grid: Any) -> float:
     grid
         :class:`~skyhaul_opt.formulations.grid.GridParameters`.
     """
-    radius = farthest(instance) + grid.ring_step_m
-    if grid.kind == "polar":
-        count = (radius / grid.ring_step_m) * (360.0 / grid.angle_step_deg)
-    else:
-        count = (2.0 * radius / grid.square_step_m + 1.0) ** 2
-    if grid.segment_step_m > 0:
-        count += sum(a.radius for a in instance.applications) / grid.segment_step_m
+    count = 0.0
+    for site in instance.sites:  # one grid around every GS site (one site: the origin)
+        gaps = [
+            math.hypot(a.x - site.x, a.y - site.y) if instance.multi_gs else a.radius
+            for a in instance.applications
+        ]
+        radius = max(gaps) + grid.ring_step_m
+        if grid.kind == "polar":
+            count += (radius / grid.ring_step_m) * (360.0 / grid.angle_step_deg)
+        else:
+            count += (2.0 * radius / grid.square_step_m + 1.0) ** 2
+        if grid.segment_step_m > 0:
+            count += sum(gaps) / grid.segment_step_m
     return count
 
 
@@ -226,7 +232,7 @@ def table_mib_estimate(instance: Instance, sites: np.ndarray, site_yaws: int, gs
     range at the threshold, the product of the yaw counts at its ends (every pair counted as a
     site-site link: an upper bound).
     """
-    nodes = len(sites) + len(instance.applications) + 1
+    nodes = len(sites) + len(instance.applications) + len(instance.sites)
     pairs = nodes * (nodes - 1) / 2.0
     reach = float(instance.profile.max_range(instance.profile.threshold))
     links = _links_within(instance, sites, reach)
@@ -238,7 +244,8 @@ def _links_within(instance: Instance, sites: np.ndarray, reach: float) -> float:
     """Node pairs closer than ``reach`` (a k-d tree count: no pair array is built)."""
     from scipy.spatial import cKDTree
 
-    points = np.vstack([[0.0, 0.0], instance.app_positions, np.asarray(sites).reshape(-1, 2)])
+    stations = [[s.x, s.y] for s in instance.sites]
+    points = np.vstack([stations, instance.app_positions, np.asarray(sites).reshape(-1, 2)])
     if not math.isfinite(reach):
         return len(points) * (len(points) - 1) / 2.0
     tree = cKDTree(points)

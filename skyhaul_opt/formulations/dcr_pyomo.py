@@ -37,7 +37,8 @@ Constraints and the paper's equations:
 ``time_sharing[r]``     ``sum of g on radio (i,o,m) <= z[i,o]``
                         (paper: ``sum gamma s + sum gamma s <= 1``, third-last constraint)
 ``mccormick_*``         ``w <= x, w <= lam, w >= lam - 1 + x`` (budget, non-splittable)
-``aim[a]``              an application with two sessions aims at one neighbour
+``aim[a]``              an application with two sessions (splittable: every one) aims at one
+                        neighbour
 ``separation[p,q]``     ``u[p] + u[q] <= 1`` for sites closer than the safety distance
 ``fleet``               ``sum_p u[p] <=`` the fleet size (and the budget)
 ``relay_floor``         ``sum_p u[p] >=`` a proven lower bound (optional, min-relay only)
@@ -73,8 +74,9 @@ from skyhaul_opt.formulations.variant import (
 
 
 def node_names(tables: Tables) -> list[str]:
-    """Readable node names: ``GS``, the application ids, ``s<index>`` for sites."""
-    names = ["GS"] + [a.id for a in tables.instance.applications]
+    """Readable node names: GS site ids (``GS``), application ids, ``s<index>`` for sites."""
+    names = [site.id for site in tables.instance.sites]
+    names += [a.id for a in tables.instance.applications]
     names += [f"s{int(tables.site_of[n])}" for n in range(len(names), len(tables.kind))]
     return names
 
@@ -338,7 +340,7 @@ def _radio_time_sharing(b: _Build) -> None:
 
 
 def _aim(b: _Build) -> None:
-    """Applications with two sessions aim their one radio at one neighbour."""
+    """Applications with two sessions (every one, when splittable) aim at one neighbour."""
     cols, m, name, link_index = b.cols, b.m, b.name, b.link_index
     if cols.v is None:
         return

@@ -3,7 +3,9 @@
 Decoding follows each session's arcs from its source to its sink (ignoring any circulation
 the solver may leave elsewhere), keeps as relays only the sites that a route uses, gives
 them the chosen yaws, and aims every application at its neighbour. Split flows are
-decomposed into paths.
+decomposed into paths. On a multi-GS instance a session's GS end is whichever GS its arcs
+reach (a virtual terminal joins the GS nodes), and the configuration lists the fixed GSs and
+the candidates that some route uses.
 """
 
 from __future__ import annotations
@@ -15,11 +17,10 @@ import numpy as np
 
 from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
 from skyhaul_opt.errors import SkyhaulError
-from skyhaul_opt.formulations.kinds import APP, SITE
+from skyhaul_opt.formulations.kinds import ANY_GS, APP, GS, SITE
 from skyhaul_opt.formulations.tables import Tables
 from skyhaul_opt.formulations.variant import Variant, terminals
 from skyhaul_opt.geometry import serving_radio
-from skyhaul_opt.instance.model import GS_ID
 from skyhaul_opt.instance.naming import relay_namer
 from skyhaul_opt.mip.model import MatrixModel
 
@@ -36,6 +37,11 @@ class FormulationError(SkyhaulError):
 def _follow(tables: Tables, x: np.ndarray, session: int, source: int, sink: int) -> list[int]:
     chosen = np.flatnonzero((tables.arc_session == session) & (x > ON))
     nxt = {int(tables.arc_tail[a]): int(tables.arc_head[a]) for a in chosen}
+    for tail, head in list(nxt.items()):  # the virtual terminal ANY_GS joins the GS nodes
+        if source == ANY_GS and tables.kind[tail] == GS:
+            nxt[ANY_GS] = tail
+        if sink == ANY_GS and tables.kind[head] == GS:
+            nxt[head] = ANY_GS
     path = [source]
     while path[-1] != sink:
         if path[-1] not in nxt or len(path) > len(tables.kind):
@@ -43,13 +49,18 @@ def _follow(tables: Tables, x: np.ndarray, session: int, source: int, sink: int)
                 f"MILP decoding: session {tables.sessions[session].id} has no path to its sink"
             )
         path.append(nxt[path[-1]])
-    return path
+    return [n for n in path if n != ANY_GS]
 
 
 def _decompose(tables: Tables, x: np.ndarray, session: int, source: int, sink: int):
     """Path decomposition of a split flow: ``[(path, fraction), ...]``."""
     arcs = np.flatnonzero((tables.arc_session == session) & (x > FLOW_EPS))
     flow = {(int(tables.arc_tail[a]), int(tables.arc_head[a])): float(x[a]) for a in arcs}
+    for (tail, head), value in list(flow.items()):  # the virtual terminal joins the GS nodes
+        if source == ANY_GS and tables.kind[tail] == GS:
+            flow[(ANY_GS, tail)] = flow.get((ANY_GS, tail), 0.0) + value
+        if sink == ANY_GS and tables.kind[head] == GS:
+            flow[(head, ANY_GS)] = flow.get((head, ANY_GS), 0.0) + value
     total = sum(v for (t, _), v in flow.items() if t == source)
     paths = []
     while True:
@@ -77,7 +88,7 @@ def _decompose(tables: Tables, x: np.ndarray, session: int, source: int, sink: i
             f"MILP decoding: session {tables.sessions[session].id} carries no flow"
         )
     scale = sum(f for _, f in paths)
-    return [(p, f / scale) for p, f in paths]
+    return [([n for n in p if n != ANY_GS], f / scale) for p, f in paths]
 
 
 def decode(
@@ -113,8 +124,9 @@ def decode(
             if tables.kind[n] == SITE
         }
     )
-    names = {0: GS_ID}
-    for index, app in enumerate(tables.instance.applications, start=1):
+    instance = tables.instance
+    names = {int(g): site.id for g, site in zip(tables.gs_nodes, instance.sites, strict=True)}
+    for index, app in enumerate(instance.applications, start=len(names)):
         names[index] = app.id
     relays = []
     name = relay_namer(tables.instance)
@@ -135,13 +147,21 @@ def decode(
             if tables.kind[last] == APP:
                 neighbour.setdefault(last, path[-2])
     apps = []
-    for index, app in enumerate(tables.instance.applications, start=1):
+    for index, app in enumerate(instance.applications, start=len(instance.sites)):
         target = tables.positions[neighbour[index]]
         yaw = math.atan2(target[1] - app.y, target[0] - app.x)
         apps.append(NodePose(app.id, app.x, app.y, yaw))
-    gs = NodePose(GS_ID, 0.0, 0.0, chosen_yaw.get(0, 0.0))
+    on_routes = {n for shares in node_paths.values() for p, _ in shares for n in p}
+    stations = [
+        NodePose(site.id, site.x, site.y, chosen_yaw.get(int(g), 0.0))
+        for g, site in zip(tables.gs_nodes, instance.sites, strict=True)
+        if site.fixed or int(g) in on_routes
+    ]
     lam = float(values[cols.lam]) if cols.lam is not None else None
-    return Configuration(gs, tuple(relays), tuple(apps), routes), lam
+    configuration = Configuration(
+        stations[0], tuple(relays), tuple(apps), routes, tuple(stations[1:])
+    )
+    return configuration, lam
 
 
 def warm_start(
@@ -159,8 +179,9 @@ def warm_start(
     """
     cols = model.columns
     values = np.zeros(cols.count)
-    node_of = {GS_ID: 0}
-    for index, app in enumerate(tables.instance.applications, start=1):
+    instance = tables.instance
+    node_of = {site.id: int(g) for g, site in zip(tables.gs_nodes, instance.sites, strict=True)}
+    for index, app in enumerate(instance.applications, start=len(instance.sites)):
         node_of[app.id] = index
     site_nodes = tables.site_nodes
     for relay in configuration.relays:
@@ -171,13 +192,17 @@ def warm_start(
 
     # yaw variables
     yaw_var = {}
-    poses = {node_of[p.id]: p for p in (configuration.ground_station, *configuration.relays)}
+    poses = {node_of[p.id]: p for p in (*configuration.ground_stations, *configuration.relays)}
     for node, pose in poses.items():
         variables = np.flatnonzero(tables.yaw_node == node)
         if len(variables) == 0:
             continue
-        layout = tables.instance.ground_station if node == 0 else tables.instance.relay_radios
-        chosen = _matching_yaw(tables, node, variables, pose.yaw, layout)
+        is_gs = tables.kind[node] == GS
+        layout = instance.sites[node].radios if is_gs else instance.relay_radios
+        if layout.unlimited:  # a candidate GS's one yaw variable: its use
+            chosen = int(variables[0])
+        else:
+            chosen = _matching_yaw(tables, node, variables, pose.yaw, layout)
         if chosen is None:
             return None
         yaw_var[node] = chosen

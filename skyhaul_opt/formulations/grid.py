@@ -4,17 +4,19 @@ Candidate sites come from a documented generator:
 
 - a **polar grid** around the GS: rings every ``ring_step_m`` out to the farthest application
   plus one ring, with a point every ``angle_step_deg`` on each ring (or a **square grid** with
-  spacing ``square_step_m``);
-- **segment points** every ``segment_step_m`` along each GS-application segment;
+  spacing ``square_step_m``); on a multi-GS instance, one such grid around every GS site;
+- **segment points** every ``segment_step_m`` along each GS-application segment (every
+  site-application segment on a multi-GS instance);
 - the relay positions of **seed** configurations, added exactly.
 
 Grid and segment points are kept only within ``corridor_m`` of some GS-application segment
-(when set) and farther than the safety distance from the GS and from every application. Seed
+(when set) and farther than the safety distance from every GS and every application. Seed
 sites are always kept, with their exact coordinates (a seed replaces a grid point within
 1e-6 m of it).
 
 Yaw sets: every GS and site gets ``yaw_count`` yaws spaced uniformly over its layout's symmetry
-period, plus the seed yaws at that node. Seeds thus make the MILP optimum never worse than the
+period, plus the seed yaws at that node (a GS site's seed yaw is that of the seed's GS UAV
+with the site's id). Seeds thus make the MILP optimum never worse than the
 seeded configuration.
 """
 
@@ -134,11 +136,15 @@ class Discretization:
     seeded
         Whether each site comes from a seed configuration.
     gs_yaws
-        Yaws of the GS (one, 0, when its radios are unlimited).
+        Yaws of the GS (one, 0, when its radios are unlimited); on a multi-GS instance, of
+        the first site.
     site_yaws
         Yaws of each site.
     parameters
         The generator's parameters.
+    ground_station_yaws
+        Multi-GS instances: the yaws of every GS site, in ``instance.sites`` order; empty for
+        one GS (``gs_yaws``).
     """
 
     sites: np.ndarray
@@ -148,6 +154,13 @@ class Discretization:
     parameters: GridParameters
     seed_count: int = 0
     notes: list[str] = field(default_factory=list)
+    ground_station_yaws: tuple[np.ndarray, ...] = ()
+
+    def yaws_of_gs(self, index: int) -> np.ndarray:
+        """The yaws of the GS site at ``index`` (``instance.sites`` order)."""
+        if self.ground_station_yaws:
+            return self.ground_station_yaws[index]
+        return self.gs_yaws
 
     def record(self) -> dict:
         """What the solution file records about the grid."""
@@ -181,9 +194,14 @@ def square_lattice(step: float, radius: float) -> np.ndarray:
     return points[np.hypot(points[:, 0], points[:, 1]) <= radius + 1e-9]
 
 
+def site_positions(instance: Instance) -> np.ndarray:
+    """The GS sites' positions, ``(G, 2)`` (the origin alone on a single-GS instance)."""
+    return np.array([[s.x, s.y] for s in instance.sites], dtype=float)
+
+
 def clear_of_terminals(instance: Instance, points: np.ndarray) -> np.ndarray:
-    """The points at least the safety distance from the GS and from every application."""
-    others = np.vstack([[0.0, 0.0], instance.app_positions])
+    """The points at least the safety distance from every GS and from every application."""
+    others = np.vstack([site_positions(instance), instance.app_positions])
     if not len(points):
         return points
     gaps = np.hypot(*(points[:, None, :] - others[None, :, :]).transpose(2, 0, 1))
@@ -191,6 +209,7 @@ def clear_of_terminals(instance: Instance, points: np.ndarray) -> np.ndarray:
 
 
 def _segment_points(params: GridParameters, apps: np.ndarray) -> np.ndarray:
+    """Points along each segment from the origin (a GS site) to an application."""
     if params.segment_step_m == 0:
         return np.zeros((0, 2))
     found = []
@@ -248,21 +267,15 @@ def discretize(
     Discretization
         Sites (grid and segment points first, then seed sites) and yaw sets.
     """
-    apps = instance.app_positions
-    radius = float(np.max(np.hypot(apps[:, 0], apps[:, 1]))) + params.ring_step_m
-    if params.kind == "polar":
-        grid = _polar_points(params, radius)
-    else:
-        grid = _square_points(params, radius)
-    points = np.vstack([grid, _segment_points(params, apps)])
-    if params.corridor_m is not None and len(points):
-        points = points[distance_to_segments(points, apps) <= params.corridor_m + 1e-9]
+    points = clear_of_terminals(instance, _points_around_sites(instance, params))
 
-    points = clear_of_terminals(instance, points)
-
-    seed_sites, seed_yaws, gs_seed_yaws = [], [], []
+    stations = [s.id for s in instance.sites]
+    seed_sites, seed_yaws = [], []
+    gs_seed_yaws: dict[str, list[float]] = {sid: [] for sid in stations}
     for seed in seeds:
-        gs_seed_yaws.append(seed.ground_station.yaw)
+        for station in seed.ground_stations:
+            if station.id in gs_seed_yaws:
+                gs_seed_yaws[station.id].append(station.yaw)
         for relay in seed.relays:
             seed_sites.append((relay.x, relay.y))
             seed_yaws.append(relay.yaw)
@@ -300,15 +313,43 @@ def discretize(
     relay_layout = instance.relay_radios
     base = uniform_yaws(relay_layout, params.yaw_count)
     site_yaws = [with_yaws(base, extra, relay_layout.period) for extra in extra_yaws]
-    gs_layout = instance.ground_station
-    gs_yaws = uniform_yaws(gs_layout, params.yaw_count)
-    if not gs_layout.unlimited:
-        gs_yaws = with_yaws(gs_yaws, gs_seed_yaws, gs_layout.period)
+    station_yaws = []
+    for site in instance.sites:
+        yaws = uniform_yaws(site.radios, params.yaw_count)
+        if not site.radios.unlimited:
+            yaws = with_yaws(yaws, gs_seed_yaws[site.id], site.radios.period)
+        station_yaws.append(yaws)
     return Discretization(
         sites=np.array(sites, dtype=float).reshape(-1, 2),
         seeded=np.array(seeded, dtype=bool),
-        gs_yaws=gs_yaws,
+        gs_yaws=station_yaws[0],
         site_yaws=site_yaws,
         parameters=params,
         seed_count=len(seeds),
+        ground_station_yaws=tuple(station_yaws) if instance.multi_gs else (),
     )
+
+
+def _points_around_sites(instance: Instance, params: GridParameters) -> np.ndarray:
+    """Grid and segment points around every GS site, within the corridor of its segments.
+
+    Each site's grid reaches its farthest application plus one ring; with one GS at the
+    origin this is the one grid of the paper's setting (the same points, in the same order).
+    """
+    grids, segments = [], []
+    for center in site_positions(instance):
+        apps = instance.app_positions - center
+        radius = float(np.max(np.hypot(apps[:, 0], apps[:, 1]))) + params.ring_step_m
+        if params.kind == "polar":
+            grids.append(_polar_points(params, radius) + center)
+        else:
+            grids.append(_square_points(params, radius) + center)
+        segments.append(_segment_points(params, apps) + center)
+    points = np.vstack([*grids, *segments])
+    if params.corridor_m is not None and len(points):
+        apps = instance.app_positions
+        gaps = np.min(
+            [distance_to_segments(points - c, apps - c) for c in site_positions(instance)], axis=0
+        )
+        points = points[gaps <= params.corridor_m + 1e-9]
+    return points

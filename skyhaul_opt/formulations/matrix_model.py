@@ -19,6 +19,7 @@ from skyhaul_opt.formulations.tables import Tables
 from skyhaul_opt.formulations.variant import (
     ColumnLayout,
     Variant,
+    at_terminal,
     fleet_limit,
     lambda_floor,
     layout_columns,
@@ -39,6 +40,7 @@ class _Build:
     g_index: np.ndarray
     site_z: np.ndarray  # which yaw variables belong to relay sites
     deployed_cols: dict[int, list[int]]  # per site node, the z columns of u[p]
+    candidate_z: np.ndarray  # which yaw variables belong to candidate GS sites (their use)
 
     @property
     def budget(self) -> bool:
@@ -72,6 +74,8 @@ def build_matrix_model(
     """
     if variant.target is not None and tables.target != variant.target:
         raise ValueError("the tables were reduced for another target lambda")
+    if variant.splittable and not tables.splittable:
+        raise ValueError("the tables were reduced for whole demands; splittable routing needs more")
     cols = layout_columns(tables, variant)
     n_z, n_x, n_g = len(tables.yaw_node), len(tables.arc_session), len(tables.combo_link)
     z_index = np.arange(n_z) + cols.z
@@ -84,12 +88,15 @@ def build_matrix_model(
         g_index=np.arange(n_g) + cols.g,
         site_z=tables.kind[tables.yaw_node] == SITE,
         deployed_cols=_deployed_columns(tables, z_index),
+        candidate_z=_candidate_gs(tables)[tables.yaw_node],
     )
     cost, lower, upper, integer = _objective(build)
     rows = RowBlocks()
     _yaw_choice(build, rows)
     _flow(build, rows)
+    _ground_station_use(build, rows)
     _capacity(build, rows)
+    _uplinks(build, rows)
     _linearized_load(build, rows)
     _radio_time_sharing(build, rows)
     _aim(build, rows)
@@ -115,15 +122,26 @@ def _objective(b: _Build) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarra
         lower[cols.lam] = lambda_floor(tables)
     else:
         cost[cols.z : cols.z + n_z] = b.site_z.astype(float)  # minimize relays
+        cost[cols.z : cols.z + n_z] += b.variant.gs_cost * b.candidate_z  # and GSs used
     return cost, lower, upper, integer
 
 
 def _yaw_choice(b: _Build, rows: RowBlocks) -> None:
-    """The ``z`` variables: exactly one GS yaw, at most one yaw per site."""
+    """The ``z`` variables: one yaw per fixed GS, at most one per candidate GS and per site."""
     kind, tables = b.tables.kind, b.tables
     gs_z = np.flatnonzero(kind[tables.yaw_node] == GS)
     if len(gs_z):
-        rows.block("gs_yaw", 1, np.zeros(len(gs_z)), b.z_index[gs_z], np.ones(len(gs_z)), 1, 1)
+        stations, gs_row = np.unique(tables.yaw_node[gs_z], return_inverse=True)
+        fixed = np.array([tables.instance.sites[g].fixed for g in stations])
+        rows.block(
+            "gs_yaw",
+            len(stations),
+            gs_row,
+            b.z_index[gs_z],
+            np.ones(len(gs_z)),
+            np.where(fixed, 1.0, -np.inf),
+            1,
+        )
     sites_with_z, site_row = np.unique(tables.yaw_node[b.site_z], return_inverse=True)
     rows.block(
         "one_yaw",
@@ -142,8 +160,8 @@ def _flow(b: _Build, rows: RowBlocks) -> None:
     kind = tables.kind
     sources, sinks = terminals(tables)
     arc_s = tables.arc_session
-    out_of_source = tables.arc_tail == sources[arc_s]
-    into_sink = tables.arc_head == sinks[arc_s]
+    out_of_source = at_terminal(tables, tables.arc_tail, sources[arc_s])
+    into_sink = at_terminal(tables, tables.arc_head, sinks[arc_s])
     sessions = len(tables.sessions)
     flow_rhs = 0.0 if (b.budget and variant.splittable) else 1.0
     for name, mask in (("leave_source", out_of_source), ("reach_sink", into_sink)):
@@ -196,19 +214,56 @@ def _flow(b: _Build, rows: RowBlocks) -> None:
     )
 
 
-def _capacity(b: _Build, rows: RowBlocks) -> None:
-    """2. Capacity per link: ``sum C g >= lambda * sum_s T_s x_s`` (both directions)."""
+def _ground_station_use(b: _Build, rows: RowBlocks) -> None:
+    """Multi-GS: a session reaches (or leaves) a candidate GS only if the GS is used.
+
+    ``sum of x into (out of) g <= sum_o z[g, o]`` per session and candidate GS ``g``; its
+    radios' time shares are bounded by the same ``z``, so an unused candidate carries nothing
+    even at the budget variant's smallest ``lambda``.
+    """
+    tables = b.tables
+    candidate = _candidate_gs(tables)
+    end = np.where(candidate[tables.arc_head], tables.arc_head, tables.arc_tail)
+    touches = candidate[end]
+    if not touches.any():
+        return
+    keys, key_row = np.unique(
+        tables.arc_session[touches] * len(tables.kind) + end[touches], return_inverse=True
+    )
+    station_of_row = keys % len(tables.kind)
+    extra_rows, extra_cols = [], []
+    for row, station in enumerate(station_of_row):
+        for variable in np.flatnonzero(tables.yaw_node == station):
+            extra_rows.append(row)
+            extra_cols.append(int(b.z_index[variable]))
+    rows.block(
+        "gs_used",
+        len(keys),
+        np.concatenate([key_row, extra_rows]).astype(int),
+        np.concatenate([b.x_index[touches], extra_cols]).astype(int),
+        np.concatenate([np.ones(int(touches.sum())), -np.ones(len(extra_rows))]),
+        -np.inf,
+        0,
+    )
+
+
+def _load_terms(b: _Build) -> tuple[np.ndarray, np.ndarray]:
+    """Per arc, the column and coefficient of its load ``lambda * T_k x`` (negated)."""
     tables, variant, cols = b.tables, b.variant, b.cols
     demand = np.array([s.demand for s in tables.sessions])[tables.arc_session]
     if b.budget and not variant.splittable:
         assert cols.w is not None  # the budget variant has w columns unless splittable
-        load_cols = np.arange(len(b.x_index)) + cols.w
-        load_vals = -demand
-    elif b.budget:
-        load_cols, load_vals = b.x_index, -demand
-    else:
-        assert variant.target is not None  # not the budget variant
-        load_cols, load_vals = b.x_index, -variant.target * demand
+        return np.arange(len(b.x_index)) + cols.w, -demand
+    if b.budget:
+        return b.x_index, -demand
+    assert variant.target is not None  # not the budget variant
+    return b.x_index, -variant.target * demand
+
+
+def _capacity(b: _Build, rows: RowBlocks) -> None:
+    """2. Capacity per link: ``sum C g >= lambda * sum_s T_s x_s`` (both directions)."""
+    tables = b.tables
+    load_cols, load_vals = _load_terms(b)
     rows.block(
         "capacity",
         len(tables.link_ends),
@@ -218,6 +273,24 @@ def _capacity(b: _Build, rows: RowBlocks) -> None:
         0,
         np.inf,
     )
+
+
+def _uplinks(b: _Build, rows: RowBlocks) -> None:
+    """Multi-GS: the traffic a GS carries, ``lambda * sum T_k x``, is at most its uplink."""
+    tables = b.tables
+    limited = [
+        (g, site.uplink) for g, site in enumerate(tables.instance.sites) if site.uplink is not None
+    ]
+    if not limited:
+        return
+    load_cols, load_vals = _load_terms(b)
+    r, c, v = [], [], []
+    for row, (station, _) in enumerate(limited):
+        arcs = np.flatnonzero((tables.arc_head == station) | (tables.arc_tail == station))
+        r += [row] * len(arcs)
+        c += list(load_cols[arcs])
+        v += list(-load_vals[arcs])
+    rows.block("uplink", len(limited), r, c, v, -np.inf, [u for _, u in limited])
 
 
 def _linearized_load(b: _Build, rows: RowBlocks) -> None:
@@ -276,7 +349,7 @@ def _radio_time_sharing(b: _Build, rows: RowBlocks) -> None:
 
 
 def _aim(b: _Build, rows: RowBlocks) -> None:
-    """Applications with two sessions aim their one radio at one neighbour."""
+    """Applications with two sessions (every one, when splittable) aim at one neighbour."""
     cols, tables, x_index = b.cols, b.tables, b.x_index
     if cols.v is None:
         return
@@ -323,8 +396,27 @@ def _relay_count(
     limit = fleet_limit(b.tables, b.variant, relay_limit)
     if limit is not None:
         rows.block("fleet", 1, np.zeros(len(site_cols)), site_cols, ones, -np.inf, limit)
+    candidate_cols = b.z_index[b.candidate_z]
+    if b.budget and b.variant.gs_cost > 0 and len(candidate_cols):
+        assert b.variant.budget is not None  # the budget variant
+        rows.block(
+            "budget_with_gs",
+            1,
+            np.zeros(len(site_cols) + len(candidate_cols)),
+            np.concatenate([site_cols, candidate_cols]),
+            np.concatenate([ones, np.full(len(candidate_cols), b.variant.gs_cost)]),
+            -np.inf,
+            b.variant.budget,
+        )
     if relay_floor is not None and not b.budget and relay_floor > 0:
         rows.block("relay floor", 1, np.zeros(len(site_cols)), site_cols, ones, relay_floor, np.inf)
+
+
+def _candidate_gs(tables: Tables) -> np.ndarray:
+    """Per node: whether it is a candidate GS (used or not, as the solution chooses)."""
+    found = np.zeros(len(tables.kind), dtype=bool)
+    found[tables.gs_nodes] = [not site.fixed for site in tables.instance.sites]
+    return found
 
 
 def _deployed_columns(tables: Tables, z_index: np.ndarray) -> dict[int, list[int]]:

@@ -64,7 +64,12 @@ class MilpOptions:
         Minimum-relay variant: compute the chain bound and the grid Steiner optimum on this
         very discretization (both proven lower bounds for the MILP, see
         :mod:`skyhaul_opt.bounds`) and add the larger as the row ``sum relays >= floor``, so
-        that HiGHS proves optimality as soon as an incumbent meets it.
+        that HiGHS proves optimality as soon as an incumbent meets it. On a multi-GS instance
+        the chain bound alone (to each application's nearest site; the grid Steiner program
+        has one GS).
+    gs_cost
+        Multi-GS instances: what using a candidate GS costs, in relays (added to the
+        objective; counted against a budget).
     report
         Called with progress lines (the model's size).
     limits
@@ -81,6 +86,7 @@ class MilpOptions:
     write_model: str | None = None
     relay_limit: int | None = None
     lower_bounds: bool = False
+    gs_cost: float = 0.0
     report: Callable[[str], None] | None = field(default=None, compare=False)
     limits: WorkLimits = field(default=DEFAULT_LIMITS, compare=False)
 
@@ -149,6 +155,8 @@ def _relay_floor(instance: Instance, options: MilpOptions, grid) -> dict:
     from skyhaul_opt.formulations.steiner import grid_steiner
 
     chain = chain_lower_bound(instance)
+    if instance.multi_gs:
+        return {"chain_bound": chain, "relay_floor": chain or None}
     steiner = grid_steiner(instance, options.grid, options.settings, discretization=grid)
     proven = steiner.relays if steiner.status == "optimal" else None
     # an unproven Steiner run still has a valid dual bound
@@ -205,10 +213,18 @@ def solve_milp(
     """
     options = options or MilpOptions()
     say = options.report or (lambda _: None)
+    if instance.multi_gs and options.effective_build == "pyomo":
+        raise InputError(
+            instance.source,
+            "ground_stations",
+            "the Pyomo build of the MILP has one GS; solve multi-GS instances with the matrix"
+            " build (--build matrix, the default, with HiGHS)",
+        )
+    gs_cost = options.gs_cost if instance.multi_gs else 0.0
     variant = (
-        Variant(None, budget=options.budget, splittable=options.splittable)
+        Variant(None, budget=options.budget, splittable=options.splittable, gs_cost=gs_cost)
         if options.budget is not None
-        else Variant(target_lambda, splittable=options.splittable)
+        else Variant(target_lambda, splittable=options.splittable, gs_cost=gs_cost)
     )
     seeds = _usable_seeds(instance, options.seeds, variant)
     limits = [
@@ -225,8 +241,11 @@ def solve_milp(
     else:
         grid = discretization
     site_yaws = max((len(y) for y in grid.site_yaws), default=0)
-    check_tables(instance, "milp", grid.sites, site_yaws, len(grid.gs_yaws), options.limits)
-    tables = build_tables(instance, grid, variant.target, relay_limit, session_nodes)
+    gs_yaws = max(len(grid.yaws_of_gs(g)) for g in range(len(instance.sites)))
+    check_tables(instance, "milp", grid.sites, site_yaws, gs_yaws, options.limits)
+    tables = build_tables(
+        instance, grid, variant.target, relay_limit, session_nodes, variant.splittable
+    )
     tables_seconds = time.perf_counter() - begin
     sizes = tables.sizes()
     floor = _relay_floor(instance, options, grid) if variant.target is not None else {}
@@ -318,7 +337,11 @@ def solve_milp(
     _check(instance, configuration, variant, outcome.objective, model_lambda)
     if variant.target is None:
         statistics["model_lambda"] = model_lambda
-    return SolverOutput(configuration, parameters=options.record(), statistics=statistics)
+    parameters = options.record()
+    if instance.multi_gs:
+        parameters["gs_cost"] = gs_cost
+        statistics["ground_stations_used"] = [g.id for g in configuration.ground_stations]
+    return SolverOutput(configuration, parameters=parameters, statistics=statistics)
 
 
 def _check(instance, configuration, variant, objective, model_lambda) -> None:

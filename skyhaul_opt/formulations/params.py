@@ -13,7 +13,7 @@ from typing import Any
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.configuration.model import Configuration
 from skyhaul_opt.formulations.grid import GridParameters
-from skyhaul_opt.heuristics.params import MAX_RELAYS, MAX_SECONDS, budget
+from skyhaul_opt.heuristics.params import MAX_RELAYS, MAX_SECONDS, budget, gs_cost
 from skyhaul_opt.params import Params, parameter
 
 MAX_THREADS = 256
@@ -100,6 +100,7 @@ class MilpParams(Params):
         help="minimum relays: add the chain bound and the grid Steiner optimum on this grid as"
         " a floor, so that the solver proves optimality as soon as an incumbent meets it",
     )
+    gs_cost: float = gs_cost()
 
 
 @dataclass(frozen=True)

@@ -3,12 +3,16 @@
 Everything the model needs is precomputed here with numpy, so that the Pyomo model and the
 matrix model are built from the same data:
 
-- **nodes**: ``0`` the GS, ``1..K`` the application UAVs, then the candidate sites;
-- **links**: unordered node pairs within aligned range (never application-application), each
-  with its length;
+- **nodes**: the GS sites (``0`` the GS on a single-GS instance), the ``K`` application UAVs,
+  then the candidate sites;
+- **links**: unordered node pairs within aligned range (never application-application nor
+  GS-GS), each with its length;
 - **combos**: per link, every pair of yaws ``(o, p)`` at its two ends with the serving radio at
   both ends and the capacity ``C[i,o,j,p]`` (applications aim at their neighbour, so their end
   is on boresight; a GS with unlimited radios gives every link its own aligned radio);
+- **selection**: a candidate GS (multi-GS instances) is used when one of its yaw variables is
+  1; one with unlimited radios gets a single yaw variable for that, and its dedicated radios
+  time-share against it, so an unused candidate carries nothing;
 - **radios**: the time-sharing groups ``(node, yaw, radio)``;
 - **arcs**: per session, the directed links it may use.
 
@@ -69,6 +73,8 @@ class Tables:
         Arcs ``x``: session index, link, tail node, head node.
     conflicts
         Pairs of site nodes closer than the safety distance.
+    splittable
+        Reduced for splittable routing: a link need only carry a share of a session.
     """
 
     instance: Instance
@@ -95,11 +101,17 @@ class Tables:
     arc_head: np.ndarray
     conflicts: np.ndarray
     reductions: dict[str, int] = field(default_factory=dict)
+    splittable: bool = False
 
     @property
     def sessions(self):
         """The instance's sessions, in order (session index = position)."""
         return self.instance.sessions
+
+    @property
+    def gs_nodes(self) -> np.ndarray:
+        """Node indices of the GS sites (``instance.sites`` order)."""
+        return np.flatnonzero(self.kind == GS)
 
     @property
     def site_nodes(self) -> np.ndarray:
@@ -123,11 +135,15 @@ class Tables:
 
 def _node_arrays(instance: Instance, grid: Discretization):
     apps = instance.app_positions
-    positions = np.vstack([[0.0, 0.0], apps, grid.sites])
-    kind = np.concatenate([[GS], np.full(len(apps), APP), np.full(len(grid.sites), SITE)]).astype(
-        int
+    stations = np.array([[s.x, s.y] for s in instance.sites], dtype=float)
+    positions = np.vstack([stations, apps, grid.sites])
+    count = len(stations)
+    kind = np.concatenate(
+        [np.full(count, GS), np.full(len(apps), APP), np.full(len(grid.sites), SITE)]
+    ).astype(int)
+    site_of = np.concatenate(
+        [np.full(count, -1), np.full(len(apps), -1), np.arange(len(grid.sites))]
     )
-    site_of = np.concatenate([[-1], np.full(len(apps), -1), np.arange(len(grid.sites))])
     return kind, positions, site_of
 
 
@@ -139,26 +155,39 @@ def _candidate_links(instance, kind, positions):
     delta = positions[j] - positions[i]
     length = np.hypot(delta[:, 0], delta[:, 1])
     both_apps = (kind[i] == APP) & (kind[j] == APP)
+    both_apps |= (kind[i] == GS) & (kind[j] == GS)  # no GS-GS link either: a GS is no transit
     too_close = (kind[i] == SITE) & (kind[j] == SITE) & (length < safety)
     keep = (length <= reach) & (length > 0) & ~both_apps & ~too_close
     conflicts = np.column_stack([i[too_close], j[too_close]])
     return np.column_stack([i[keep], j[keep]]), length[keep], conflicts
 
 
-def _layout(instance: Instance, node_kind: int) -> RadioLayout | None:
-    if node_kind == GS:
-        return instance.ground_station
-    if node_kind == SITE:
-        return instance.relay_radios
-    return None  # application: aims at its neighbour
+def node_layouts(instance: Instance, kind: np.ndarray) -> list[tuple[np.ndarray, RadioLayout]]:
+    """The radio layout of each yawed node: a node mask per GS site, then the relay sites."""
+    found = []
+    for g, site in enumerate(instance.sites):  # GS nodes are 0..G-1, in the sites' order
+        mask = np.zeros(len(kind), dtype=bool)
+        mask[g] = True
+        found.append((mask, site.radios))
+    return [*found, (kind == SITE, instance.relay_radios)]
 
 
 def _yaw_sets(instance: Instance, grid: Discretization, kind: np.ndarray, site_of: np.ndarray):
-    """Yaw variables: (node, yaw) for the GS (finite radios) and every site."""
+    """Yaw variables: (node, yaw) for every GS with finite radios or a choice, and every site.
+
+    A fixed GS with unlimited radios has none (nothing to choose); a candidate one has the
+    single yaw 0, its selection.
+    """
     nodes, values = [], []
     for node, node_kind in enumerate(kind):
-        if node_kind == GS and not instance.ground_station.unlimited:
-            yaws = grid.gs_yaws
+        if node_kind == GS:
+            site = instance.sites[node]
+            if not site.radios.unlimited:
+                yaws = grid.yaws_of_gs(node)
+            elif not site.fixed:
+                yaws = np.zeros(1)
+            else:
+                continue
         elif node_kind == SITE:
             yaws = grid.site_yaws[site_of[node]]
         else:
@@ -189,11 +218,10 @@ def _end_terms(instance, kind, positions, links, yaw_node, yaw_value, end):
     radio = np.full(len(link_index), -1)
     alpha = np.zeros(len(link_index))
     clear = np.ones(len(link_index), dtype=bool)
-    for node_kind in (GS, SITE):
-        layout = _layout(instance, node_kind)
-        if layout is None or layout.unlimited:
+    for nodes, layout in node_layouts(instance, kind):
+        if layout.unlimited:
             continue
-        mask = has_yaw & (kind[this[link_index]] == node_kind)
+        mask = has_yaw & nodes[this[link_index]]
         args = (bearing[link_index[mask]], yaw_value[yaw_var[mask]], layout.offsets_array)
         r, a = serving_radio(*args)
         radio[mask], alpha[mask] = r, a
@@ -221,12 +249,12 @@ def _combos(instance, links, length, ends_i, ends_j):
     return link, yi[a], yj[b], ri[a], rj[b], capacity
 
 
-def _radio_groups(kind, links, combo_link, combo_yaw, combo_radio, end):
+def _radio_groups(kind, unlimited, links, combo_link, combo_yaw, combo_radio, end):
     """Radio-group ids for one end of every combo, and per group its node and yaw variable."""
     node = links[combo_link, end]
     # group key: a sited/GS radio is (yaw var, radio); an app is its node; a dedicated GS
     # radio is its link.
-    dedicated = (kind[node] == GS) & (combo_yaw < 0)
+    dedicated = (kind[node] == GS) & unlimited[node]
     app = kind[node] == APP
     key = np.where(
         app, -1 - node, np.where(dedicated, -(10**9) - combo_link, combo_yaw * 4096 + combo_radio)
@@ -240,6 +268,7 @@ def build_tables(
     target: float | None = 1.0,
     relay_limit: int | None = None,
     session_nodes: list[np.ndarray | None] | None = None,
+    splittable: bool = False,
 ) -> Tables:
     """Precompute the MILP's data, with every exact reduction applied.
 
@@ -261,6 +290,10 @@ def build_tables(
         applications, then the grid's sites) that its arcs may use, or ``None`` for all: a
         large-neighbourhood search fixes the routes of the sessions outside its window so.
         ``None``: no session is restricted.
+    splittable
+        Tables for splittable routing: a session may send a share of its demand over a link,
+        so the reductions that drop links and arcs too weak for a whole demand are off (only
+        zero-capacity combos go, as in the budget variant).
 
     Returns
     -------
@@ -270,7 +303,9 @@ def build_tables(
     kind, _, _ = _node_arrays(instance, grid)
     alive = kind == SITE
     while True:
-        tables = _build(instance, grid, target, relay_limit, alive.copy(), session_nodes)
+        tables = _build(
+            instance, grid, target, relay_limit, alive.copy(), session_nodes, splittable
+        )
         used = np.zeros(len(kind), dtype=bool)
         used[tables.arc_tail] = used[tables.arc_head] = True
         unused = alive & ~used
@@ -280,13 +315,13 @@ def build_tables(
         alive &= used  # sites on no usable arc: drop them and their links, yaws, combos
 
 
-def _build(instance, grid, target, relay_limit, alive_sites, session_nodes) -> Tables:
+def _build(instance, grid, target, relay_limit, alive_sites, session_nodes, splittable) -> Tables:
     kind, positions, site_of = _node_arrays(instance, grid)
     links, length, conflicts = _candidate_links(instance, kind, positions)
     reductions = {"sites_generated": int(np.sum(kind == SITE))}
     sessions = instance.sessions
     demands = np.array([s.demand for s in sessions])
-    need = 0.0 if target is None else target
+    need = 0.0 if target is None or splittable else target
 
     for _ in range(len(kind) + 1):
         yaw_node, yaw_value = _yaw_sets(instance, grid, kind, site_of)
@@ -332,8 +367,10 @@ def _build(instance, grid, target, relay_limit, alive_sites, session_nodes) -> T
         reductions,
     )
 
-    node_i, key_i = _radio_groups(kind, links_now, c_link, c_yi, c_ri, 0)
-    node_j, key_j = _radio_groups(kind, links_now, c_link, c_yj, c_rj, 1)
+    unlimited = np.zeros(len(kind), dtype=bool)
+    unlimited[np.flatnonzero(kind == GS)] = [s.radios.unlimited for s in instance.sites]
+    node_i, key_i = _radio_groups(kind, unlimited, links_now, c_link, c_yi, c_ri, 0)
+    node_j, key_j = _radio_groups(kind, unlimited, links_now, c_link, c_yj, c_rj, 1)
     keys, inverse = np.unique(np.concatenate([key_i, key_j]), return_inverse=True)
     group_i, group_j = inverse[: len(key_i)], inverse[len(key_i) :]
     radio_node = np.zeros(len(keys), dtype=int)
@@ -377,13 +414,14 @@ def _build(instance, grid, target, relay_limit, alive_sites, session_nodes) -> T
         arc_head=arcs[3],
         conflicts=conflicts,
         reductions=reductions,
+        splittable=splittable,
     )
 
 
 def _smallest_user_demand(instance, kind, links, demands):
     """Per link, the smallest demand of a session that could route over it."""
     app_demand = np.full(len(kind), np.inf)
-    for index, app in enumerate(instance.applications, start=1):
+    for index, app in enumerate(instance.applications, start=len(instance.sites)):
         app_demand[index] = min(s.demand for s in instance.sessions if s.app == app.id)
     smallest = demands.min() if len(demands) else 0.0
     i, j = links[:, 0], links[:, 1]

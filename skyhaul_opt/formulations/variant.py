@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from skyhaul_opt.formulations.kinds import ANY_GS, GS
 from skyhaul_opt.formulations.tables import Tables
 
 
@@ -39,11 +40,15 @@ class Variant:
         Relay budget of the budget variant.
     splittable
         Routing as splittable flows (continuous ``x``).
+    gs_cost
+        Multi-GS instances: what using a candidate GS costs, in relays. It is added to the
+        minimum-relay objective, and counts against the budget of the budget variant.
     """
 
     target: float | None = 1.0
     budget: int | None = None
     splittable: bool = False
+    gs_cost: float = 0.0
 
     def __post_init__(self) -> None:
         if (self.target is None) == (self.budget is None):
@@ -65,12 +70,17 @@ class ColumnLayout:
     aim_link: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
 
 
-def _aim_columns(tables: Tables) -> tuple[np.ndarray, np.ndarray]:
-    """(app node, link) pairs for applications with two sessions: which neighbour they aim at."""
+def _aim_columns(tables: Tables, variant: Variant) -> tuple[np.ndarray, np.ndarray]:
+    """(app node, link) pairs of the applications whose routes could use two first hops.
+
+    An application has one radio, aimed at one neighbour. A non-splittable session has one
+    first hop, so only an application with two sessions needs the choice; with splittable
+    routing every application does (its flow may not fan out over two first hops).
+    """
     apps, links = [], []
     ends = tables.link_ends
-    for index, app in enumerate(tables.instance.applications, start=1):
-        if len(app.directions) < 2:
+    for index, app in enumerate(tables.instance.applications, start=len(tables.gs_nodes)):
+        if len(app.directions) < 2 and not variant.splittable:
             continue
         incident = np.flatnonzero((ends[:, 0] == index) | (ends[:, 1] == index))
         apps += [index] * len(incident)
@@ -90,7 +100,7 @@ def layout_columns(tables: Tables, variant: Variant) -> ColumnLayout:
         if not variant.splittable:
             w = cursor
             cursor += n_x
-    aim_app, aim_link = _aim_columns(tables)
+    aim_app, aim_link = _aim_columns(tables, variant)
     v = cursor if len(aim_app) else None
     cursor += len(aim_app)
     return ColumnLayout(z, x, g, lam, w, v, cursor, aim_app, aim_link)
@@ -104,12 +114,23 @@ def fleet_limit(tables: Tables, variant: Variant, relay_limit: int | None) -> in
 
 
 def terminals(tables: Tables) -> tuple[np.ndarray, np.ndarray]:
-    """Source and sink node of every session."""
-    app_node = {app.id: index for index, app in enumerate(tables.instance.applications, start=1)}
+    """Source and sink node of every session.
+
+    The GS end is node 0 with one GS, and ``ANY_GS`` with several (see :func:`at_terminal`).
+    """
+    stations = tables.gs_nodes
+    gs_end = int(stations[0]) if len(stations) == 1 else ANY_GS
+    first_app = len(stations)
+    app_node = {app.id: index for index, app in enumerate(tables.instance.applications, first_app)}
     sources, sinks = [], []
     for session in tables.sessions:
         app = app_node[session.app]
         upstream = session.direction == "upstream"
-        sources.append(app if upstream else 0)
-        sinks.append(0 if upstream else app)
+        sources.append(app if upstream else gs_end)
+        sinks.append(gs_end if upstream else app)
     return np.array(sources, dtype=int), np.array(sinks, dtype=int)
+
+
+def at_terminal(tables: Tables, nodes: np.ndarray, terminal: np.ndarray) -> np.ndarray:
+    """Whether each node is its terminal (``ANY_GS``: whether it is a GS node)."""
+    return (nodes == terminal) | ((terminal == ANY_GS) & (tables.kind[nodes] == GS))

@@ -40,7 +40,7 @@ def drop_dominated_yaws(instance, kind, positions, links, yaw_node, yaw_value, c
             incident = np.flatnonzero((links[:, 0] == node) | (links[:, 1] == node))
             if len(incident) == 0:
                 continue
-            layout = instance.ground_station if kind[node] == GS else instance.relay_radios
+            layout = instance.sites[node].radios if kind[node] == GS else instance.relay_radios
             other = np.where(links[incident, 0] == node, links[incident, 1], links[incident, 0])
             delta = positions[other] - positions[node]
             bearings = np.arctan2(delta[:, 1], delta[:, 0])

@@ -90,6 +90,17 @@ class TwoStepParams(Params):
     time_limit: float | None = time_limit(None, SEARCH_STOPS)
 
 
+def gs_cost() -> Any:
+    """What using a candidate ground station costs, in relays (multi-GS instances)."""
+    return parameter(
+        0.0,
+        help="what using a candidate ground station costs, in relays (0: only relays count)",
+        unit="relays",
+        minimum=0.0,
+        maximum=float(limits.MAX_FLEET),
+    )
+
+
 @dataclass(frozen=True)
 class TwoStepAssignParams(Params):
     """Parameters of ``two-step-assign`` (several GSs: each application to one, two-step per GS)."""
@@ -97,13 +108,7 @@ class TwoStepAssignParams(Params):
     yaw_step_deg: float = yaw_step_deg()
     init_deploy: str = init_deploy()
     refine: bool = refine()
-    gs_cost: float = parameter(
-        0.0,
-        help="what using a candidate ground station costs, in relays (0: only relays count)",
-        unit="relays",
-        minimum=0.0,
-        maximum=float(limits.MAX_FLEET),
-    )
+    gs_cost: float = gs_cost()
     time_limit: float | None = time_limit(None, "try no further candidate ground station")
 
 

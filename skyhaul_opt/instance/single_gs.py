@@ -1,8 +1,8 @@
 """The guard for what plans for one GS only (issue 16 is bringing multi-GS planning).
 
-Multi-GS instances are read, written, verified, solved by ``two-step-assign``, migrated and
-exported; the other methods, the adaptation loop and the benchmarks still assume one GS at the
-origin and refuse them with one line instead of planning for the wrong network.
+Multi-GS instances are read, written, verified, solved by ``two-step-assign`` and ``milp``,
+migrated and exported; the other methods, the adaptation loop and the benchmarks still assume
+one GS at the origin and refuse them with one line instead of planning for the wrong network.
 """
 
 from __future__ import annotations

@@ -66,12 +66,19 @@ def tiny_grid(instance, rng: np.random.Generator, sites: int, yaws: int) -> Disc
 
 
 def run_milp(
-    instance, grid, target=1.0, budget=None, splittable=False, build="matrix", relay_limit=None
+    instance,
+    grid,
+    target=1.0,
+    budget=None,
+    splittable=False,
+    build="matrix",
+    relay_limit=None,
+    gs_cost=0.0,
 ):
     """Solve on a given grid; return (status, objective, configuration, report)."""
-    variant = Variant(None if budget is not None else target, budget, splittable)
+    variant = Variant(None if budget is not None else target, budget, splittable, gs_cost)
     limit = budget if budget is not None else relay_limit
-    tables = build_tables(instance, grid, variant.target, limit)
+    tables = build_tables(instance, grid, variant.target, limit, splittable=splittable)
     model = build_matrix_model(tables, variant, limit)
     if build == "pyomo":
         from skyhaul_opt.formulations.dcr_pyomo import build_pyomo_model

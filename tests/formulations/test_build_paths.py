@@ -38,7 +38,8 @@ def test_both_paths_have_the_same_size(make_tiny_instance, make_tiny_grid):
     instance = make_tiny_instance(rng, 1)
     grid = make_tiny_grid(instance, rng, 7, 3)
     for variant in (Variant(1.0), Variant(None, budget=1), Variant(1.0, splittable=True)):
-        tables = build_tables(instance, grid, variant.target, 1 if variant.budget else None)
+        limit = 1 if variant.budget else None
+        tables = build_tables(instance, grid, variant.target, limit, splittable=variant.splittable)
         matrix = build_matrix_model(tables, variant)
         built = build_pyomo_model(tables, variant)
         model = built.model
