@@ -14,6 +14,11 @@ For each instance:
 
 The gap of a heuristic is its relays minus the MILP's (absolute, and relative to the MILP's
 when that is positive); it is exact only where the MILP proved optimality.
+
+On a multi-GS instance (the ``small-multi`` suite) the methods are the multi-GS ones
+(``two-step-assign``) and the multi-sink MILP, seeded with their configurations and floored by
+the chain bound to each application's nearest site; there is no Steiner-MST or grid Steiner
+bound (both have one GS).
 """
 
 from __future__ import annotations
@@ -27,7 +32,6 @@ from skyhaul_opt.benchmarking.runner import TaskResult
 from skyhaul_opt.benchmarking.tasks import MethodRun, run_method
 from skyhaul_opt.bounds import chain_lower_bound
 from skyhaul_opt.instance import read_instance
-from skyhaul_opt.instance.single_gs import require_single_gs
 from skyhaul_opt.methods import METHODS
 
 # every single-GS heuristic and baseline of the registry, in its order: those that minimize
@@ -43,6 +47,8 @@ MEASURING_METHODS = tuple(
     for m in METHODS.values()
     if not m.exact and not m.multi_gs and m.maximizes_lambda(m.params())
 )
+# the multi-GS heuristics, which a multi-GS instance gets instead of the above
+MULTI_GS_METHODS = tuple(m.name for m in METHODS.values() if not m.exact and m.multi_gs)
 FIELDS = (
     "instance",
     "apps",
@@ -85,9 +91,11 @@ def _gap(run: MethodRun, milp: MethodRun) -> tuple[int | None, float | None, boo
 def gap_task(path: Path, parameters: GapParameters) -> TaskResult:
     """All methods, the seeded MILP and the bounds on one instance."""
     instance = read_instance(path)
-    require_single_gs(instance, "skyhaul bench gap")
-    runs = [run_method(instance, m, 1.0) for m in MIN_RELAY_METHODS]
-    runs += [run_method(instance, m) for m in MEASURING_METHODS]
+    if instance.multi_gs:
+        runs = [run_method(instance, m, 1.0) for m in MULTI_GS_METHODS]
+    else:
+        runs = [run_method(instance, m, 1.0) for m in MIN_RELAY_METHODS]
+        runs += [run_method(instance, m) for m in MEASURING_METHODS]
     seeds = tuple(r.configuration for r in runs if r.configuration is not None)
     milp = run_method(
         instance,
@@ -109,7 +117,7 @@ def gap_task(path: Path, parameters: GapParameters) -> TaskResult:
     proven = stats.get("status") == "optimal" or (
         milp.relays is not None and bool(bounds) and milp.relays <= max(bounds)
     )
-    steiner_mst = next(r for r in runs if r.method == "steiner-mst")
+    steiner_mst = next((r for r in runs if r.method == "steiner-mst"), None)
     common = {
         "instance": instance.name,
         "apps": len(instance.applications),
@@ -118,14 +126,16 @@ def gap_task(path: Path, parameters: GapParameters) -> TaskResult:
         "milp_relays": milp.relays,
         "milp_bound": max(bounds) if bounds else None,
         "chain_bound": chain_lower_bound(instance),
-        "steiner_mst_relays": steiner_mst.relays,
+        "steiner_mst_relays": None if steiner_mst is None else steiner_mst.relays,
         "grid_steiner": stats.get("grid_steiner_relays"),
         "grid_steiner_status": stats.get("grid_steiner_status"),
     }
     rows = []
     for run in [*runs, milp]:
         gap, pct, optimal = (
-            _gap(run, milp) if run.method in (*MIN_RELAY_METHODS, "milp") else (None, None, None)
+            _gap(run, milp)
+            if run.method in (*MIN_RELAY_METHODS, *MULTI_GS_METHODS, "milp")
+            else (None, None, None)
         )
         rows.append(
             {

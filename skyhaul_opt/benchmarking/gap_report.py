@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from skyhaul_opt.benchmarking.gap import MEASURING_METHODS, MIN_RELAY_METHODS
+from skyhaul_opt.benchmarking.gap import MEASURING_METHODS, MIN_RELAY_METHODS, MULTI_GS_METHODS
 from skyhaul_opt.benchmarking.summary import fmt, mean, median, number, values
 from skyhaul_opt.safe_output import atomic_write_text
 
@@ -38,6 +38,10 @@ def _by_method(rows: Sequence[dict]) -> dict[str, list[dict]]:
 def gap_markdown(rows: Sequence[dict], times: Sequence[dict], context: dict) -> str:
     """The report: provenance, summary per method, MILP proofs, bounds, every instance."""
     methods = _by_method(rows)
+    # a multi-GS suite has the multi-GS methods instead of the single-GS ones
+    multi = any(m in methods for m in MULTI_GS_METHODS)
+    relay_methods = MULTI_GS_METHODS if multi else MIN_RELAY_METHODS
+    measuring_methods = () if multi else MEASURING_METHODS
     milp_rows = methods.get("milp", [])
     instances = [r["instance"] for r in milp_rows]
     proven = [r for r in milp_rows if r["milp_status"] == "optimal"]
@@ -51,7 +55,12 @@ def gap_markdown(rows: Sequence[dict], times: Sequence[dict], context: dict) -> 
         f" `{context['suite_command']}`",
         f"- parameters: {context['parameters']}",
         "- the MILP is seeded with every heuristic's positions and yaws (never worse than a"
-        " heuristic) and floored by the chain bound and the grid Steiner optimum on its grid",
+        " heuristic) and floored by "
+        + (
+            "the chain bound to each application's nearest GS site (multi-sink MILP)"
+            if multi
+            else "the chain bound and the grid Steiner optimum on its grid"
+        ),
         f"- **the MILP proved optimality on {len(proven)} of {len(instances)} instances**",
         "",
         "## Gap to the MILP, per method (relays above the MILP's best)",
@@ -64,7 +73,7 @@ def gap_markdown(rows: Sequence[dict], times: Sequence[dict], context: dict) -> 
         " median relays | median s |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
-    for method in MIN_RELAY_METHODS:
+    for method in relay_methods:
         mine = methods.get(method, [])
         ok = [r for r in mine if r["status"] == "ok"]
         gaps = values(ok, "gap_relays")
@@ -82,14 +91,18 @@ def gap_markdown(rows: Sequence[dict], times: Sequence[dict], context: dict) -> 
         "",
         f"MILP: median {fmt(median(values(milp_rows, 'relays')), 1)} relays, median"
         f" {fmt(median([s for s in milp_seconds if s is not None]), 1)} s per instance"
-        " (grid Steiner bound included).",
-        "",
-        "Demand-oblivious and fixed-budget methods (their relays and what the verifier measures):",
-        "",
-        "| method | median relays | median lambda | median traffic satisfaction |",
-        "|---|---|---|---|",
+        + (" (seed included)." if multi else " (grid Steiner bound included)."),
     ]
-    for method in MEASURING_METHODS:
+    if measuring_methods:
+        lines += [
+            "",
+            "Demand-oblivious and fixed-budget methods (their relays and what the verifier"
+            " measures):",
+            "",
+            "| method | median relays | median lambda | median traffic satisfaction |",
+            "|---|---|---|---|",
+        ]
+    for method in measuring_methods:
         mine = [r for r in methods.get(method, []) if r["status"] == "ok"]
         satisfaction = median(values(mine, "satisfaction"))
         lines.append(
@@ -141,20 +154,26 @@ def gap_markdown(rows: Sequence[dict], times: Sequence[dict], context: dict) -> 
         *BOUND_NOTES,
         "",
         f"- chain bound <= every verified configuration at lambda = 1: {chain_ok}",
-        f"- grid Steiner optimum <= MILP optimum: {steiner_ok}",
-        f"- Steiner-MST relays vs the proven MILP optimum: below on {below}, above on {above}"
-        f" of {len(proven)} instances (it is not a bound)",
+        *(
+            ["- grid Steiner and Steiner-MST: not run (both have one GS)"]
+            if multi
+            else [
+                f"- grid Steiner optimum <= MILP optimum: {steiner_ok}",
+                f"- Steiner-MST relays vs the proven MILP optimum: below on {below}, above on"
+                f" {above} of {len(proven)} instances (it is not a bound)",
+            ]
+        ),
         "",
         "## Every instance",
         "",
         "| instance | apps | radios | "
-        + " | ".join(MIN_RELAY_METHODS)
+        + " | ".join(relay_methods)
         + " | MILP | MILP status | bound | chain | Steiner-MST | grid Steiner |",
-        "|---|---|---|" + "---|" * (len(MIN_RELAY_METHODS) + 6),
+        "|---|---|---|" + "---|" * (len(relay_methods) + 6),
     ]
     for r in milp_rows:
         cells = []
-        for method in MIN_RELAY_METHODS:
+        for method in relay_methods:
             match = [m for m in methods.get(method, []) if m["instance"] == r["instance"]]
             cells.append(fmt(number(match[0]["relays"])) if match else "-")
         lines.append(

@@ -15,6 +15,7 @@ METHOD_COLOURS = {
     "air-part": "tab:orange",
     "two-step": "tab:blue",
     "lns": "tab:purple",
+    "two-step-assign": "tab:cyan",
     "min-drone": "tab:green",
     "milp": "black",
 }
@@ -97,7 +98,7 @@ def plot_relay_gaps(rows: Sequence[dict], ax: Axes | None = None) -> Axes:
         Axes to draw on; a new figure when ``None``.
     """
     ax = _axes(ax)
-    chains = ("two-step", "air-part", "maxcap", "lns")
+    chains = ("two-step", "air-part", "maxcap", "lns", "two-step-assign")
     methods = [m for m in chains if any(r["method"] == m for r in rows)]
     gaps = {
         m: [int(float(r["gap_relays"])) for r in rows if r["method"] == m and r["gap_relays"]]

@@ -199,9 +199,8 @@ def warm_start(
             continue
         is_gs = tables.kind[node] == GS
         layout = instance.sites[node].radios if is_gs else instance.relay_radios
-        if layout.unlimited:  # a candidate GS's one yaw variable: its use
-            chosen = int(variables[0])
-        else:
+        chosen: int | None = int(variables[0])  # unlimited radios: a candidate's use
+        if not layout.unlimited:
             chosen = _matching_yaw(tables, node, variables, pose.yaw, layout)
         if chosen is None:
             return None

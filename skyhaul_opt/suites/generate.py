@@ -33,6 +33,12 @@ def _small(seed: int) -> list[dict[str, Any]]:
     return small_documents(seed)
 
 
+def _small_multi(seed: int) -> list[dict[str, Any]]:
+    from skyhaul_opt.suites.small_multi import small_multi_documents
+
+    return small_multi_documents(seed)
+
+
 def _medium(seed: int) -> list[dict[str, Any]]:
     from skyhaul_opt.suites.medium import medium_documents
 
@@ -56,6 +62,7 @@ PARADISE_RULES: dict[str, GsRadios] = {
 
 SUITES: dict[str, Callable[[int], list[dict[str, Any]]]] = {
     "small": _small,
+    "small-multi": _small_multi,
     "medium": _medium,
     **{name: _paradise(rule) for name, rule in PARADISE_RULES.items()},
 }

@@ -1,4 +1,4 @@
-"""Multi-GS instances on the command line: verify, two-step-assign, migrate, export-mission.
+"""Multi-GS instances on the command line: verify, two-step-assign, milp, migrate, export.
 
 The methods that plan for one GS refuse a multi-GS instance with one line on
 ``ground_stations`` and exit 2, never a plan for the wrong network.
@@ -35,7 +35,7 @@ def test_verify_reports_each_sessions_gs_and_the_uplinks(skyhaul):
 
 def test_solve_refuses_a_multi_gs_instance_in_one_line(skyhaul):
     """``skyhaul solve``: exit 2, one line naming the file, ``ground_stations`` and the method."""
-    for method in ("two-step", "min-drone", "milp"):
+    for method in ("two-step", "min-drone", "lns"):
         result = skyhaul("solve", TWO_CLUSTERS, "--method", method)
         assert result.returncode == 2 and result.stdout == ""
         (line,) = result.stderr.splitlines()
@@ -52,6 +52,36 @@ def test_two_step_assign_solves_and_writes_a_multi_gs_solution(skyhaul, tmp_path
     assert '"ground_stations"' in out.read_text()
     check = skyhaul("verify", TWO_CLUSTERS, out)
     assert check.returncode == 0 and "FEASIBLE" in check.stdout
+
+
+def test_milp_uses_both_ground_stations_and_the_pyomo_build_refuses(skyhaul, tmp_path):
+    """``--method milp``: both GSs, 0 relays, verified as written; ``--build pyomo``: one line."""
+    out = tmp_path / "m.json"
+    result = skyhaul("solve", TWO_CLUSTERS, "--method", "milp", "--time-limit", "30", "-o", out)
+    assert result.returncode == 0, result.stderr
+    assert "relays    0" in result.stdout and "B1->GS-EAST" in result.stdout
+    check = skyhaul("verify", TWO_CLUSTERS, out)
+    assert check.returncode == 0 and "FEASIBLE" in check.stdout
+    refused = skyhaul("solve", TWO_CLUSTERS, "--method", "milp", "--build", "pyomo")
+    assert refused.returncode == 2 and refused.stdout == ""
+    (line,) = refused.stderr.splitlines()
+    assert line.startswith("two-clusters.json: ground_stations: the Pyomo build")
+
+
+def test_bench_gap_runs_the_multi_gs_methods_on_a_multi_gs_suite(skyhaul, tmp_path):
+    """``skyhaul bench gap`` on one small-multi instance: two-step-assign and the MILP rows."""
+    out = tmp_path / "gap"
+    result = skyhaul(
+        "bench", "gap", ROOT / "instances" / "small-multi", "--only", "small-multi-a2-g2-00*",
+        "--out", out, "--time-limit", "20", "--no-progress",
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    rows = (out / "gap.csv").read_text().splitlines()
+    methods = [row.split(",")[5] for row in rows[1:]]
+    assert methods == ["two-step-assign", "milp"]
+    report = (out / "gap_report.md").read_text()
+    assert "| two-step-assign |" in report and "multi-sink MILP" in report
+    assert "| two-step |" not in report
 
 
 def test_migrate_and_export_between_gs_sets(skyhaul, tmp_path):

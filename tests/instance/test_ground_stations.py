@@ -43,7 +43,8 @@ def test_every_bundled_single_gs_instance_is_one_fixed_gs_at_the_origin():
     """The single form means one fixed GS "GS" at the origin, with ground_station's radios."""
     checked = 0
     for path in sorted((ROOT / "instances").glob("*/*.json")):
-        if path.parent.name in ("radios", "scenarios", "multi-gs") or path.name == "suite.json":
+        multi = ("multi-gs", "small-multi")
+        if path.parent.name in ("radios", "scenarios", *multi) or path.name == "suite.json":
             continue
         instance = read_instance(path)
         assert not instance.multi_gs and instance.ground_stations == ()

@@ -110,11 +110,14 @@ def test_read_suite_names_a_missing_instance_file(tmp_path, documents):
 
 def test_generate_suite_rejects_an_unknown_name():
     """An unknown suite is an InputError listing the known ones."""
-    known = "small, medium, paradise, paradise-enough, paradise-enough1, paradise-enough2"
+    known = (
+        "small, small-multi, medium, paradise, paradise-enough, paradise-enough1, paradise-enough2"
+    )
     with pytest.raises(InputError, match=rf"unknown suite 'nope' \(known: {known}\)"):
         generate_suite("nope")
     assert set(SUITES) == {
         "small",
+        "small-multi",
         "medium",
         "paradise",
         "paradise-enough",
