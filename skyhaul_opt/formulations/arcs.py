@@ -15,6 +15,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import shortest_path
 
 from skyhaul_opt.formulations.kinds import GS, SITE
+from skyhaul_opt.formulations.nodes import terminal_nodes
 
 
 def session_arcs(
@@ -23,16 +24,15 @@ def session_arcs(
     """Per session: directed links it may use, on a short enough source-sink path."""
     best = np.zeros(len(links))
     np.maximum.at(best, c_link, c_cap)
-    first_app = int(np.sum(kind == GS))
-    app_node = {app.id: index for index, app in enumerate(instance.applications, first_app)}
+    app_node = terminal_nodes(instance)
     n = len(kind)
     stations = np.flatnonzero(kind == GS)
     found = [[], [], [], []]
     for s, session in enumerate(instance.sessions):
         app = np.array([app_node[session.app]])
         sources, sinks = (app, stations) if session.direction == "upstream" else (stations, app)
-        is_source = np.isin(np.arange(n), sources)
-        is_sink = np.isin(np.arange(n), sinks)
+        is_source, is_sink = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+        is_source[sources] = is_sink[sinks] = True
         carries = best >= need * demands[s] * (1 - 1e-12)
         if need == 0:
             carries = best > 0

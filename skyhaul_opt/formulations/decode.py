@@ -18,6 +18,7 @@ import numpy as np
 from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
 from skyhaul_opt.errors import SkyhaulError
 from skyhaul_opt.formulations.kinds import ANY_GS, APP, GS, SITE
+from skyhaul_opt.formulations.nodes import terminal_nodes
 from skyhaul_opt.formulations.tables import Tables
 from skyhaul_opt.formulations.variant import Variant, terminals
 from skyhaul_opt.geometry import serving_radio
@@ -125,9 +126,8 @@ def decode(
         }
     )
     instance = tables.instance
-    names = {int(g): site.id for g, site in zip(tables.gs_nodes, instance.sites, strict=True)}
-    for index, app in enumerate(instance.applications, start=len(names)):
-        names[index] = app.id
+    node_of = terminal_nodes(instance)
+    names = {node: node_id for node_id, node in node_of.items()}
     relays = []
     name = relay_namer(tables.instance)
     for number, node in enumerate(used_sites, start=1):
@@ -147,8 +147,8 @@ def decode(
             if tables.kind[last] == APP:
                 neighbour.setdefault(last, path[-2])
     apps = []
-    for index, app in enumerate(instance.applications, start=len(instance.sites)):
-        target = tables.positions[neighbour[index]]
+    for app in instance.applications:
+        target = tables.positions[neighbour[node_of[app.id]]]
         yaw = math.atan2(target[1] - app.y, target[0] - app.x)
         apps.append(NodePose(app.id, app.x, app.y, yaw))
     on_routes = {n for shares in node_paths.values() for p, _ in shares for n in p}
@@ -180,9 +180,7 @@ def warm_start(
     cols = model.columns
     values = np.zeros(cols.count)
     instance = tables.instance
-    node_of = {site.id: int(g) for g, site in zip(tables.gs_nodes, instance.sites, strict=True)}
-    for index, app in enumerate(instance.applications, start=len(instance.sites)):
-        node_of[app.id] = index
+    node_of = terminal_nodes(instance)
     site_nodes = tables.site_nodes
     for relay in configuration.relays:
         gaps = np.hypot(*(tables.positions[site_nodes] - [relay.x, relay.y]).T)

@@ -1,7 +1,8 @@
 """Link tables of the DCR MILP: nodes, links, yaw combinations, radios and arcs (DESIGN §3).
 
-Everything the model needs is precomputed here with numpy, so that the Pyomo model and the
-matrix model are built from the same data:
+Everything the model needs is precomputed here with numpy (nodes and links in :mod:`.nodes`,
+yaw combinations and radio groups in :mod:`.combos`, arcs in :mod:`.arcs`), so that the Pyomo
+model and the matrix model are built from the same data:
 
 - **nodes**: the GS sites (``0`` the GS on a single-GS instance), the ``K`` application UAVs,
   then the candidate sites;
@@ -36,12 +37,18 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from skyhaul_opt.formulations.arcs import session_arcs
+from skyhaul_opt.formulations.combos import (
+    end_terms,
+    link_combos,
+    radio_groups,
+    unlimited_stations,
+    yaw_sets,
+)
 from skyhaul_opt.formulations.grid import Discretization
-from skyhaul_opt.formulations.kinds import APP, GS, SITE
+from skyhaul_opt.formulations.kinds import GS, SITE
+from skyhaul_opt.formulations.nodes import candidate_links, node_arrays, smallest_user_demand
 from skyhaul_opt.formulations.yaw_dominance import drop_dominated_yaws
-from skyhaul_opt.geometry import sector_clearance, serving_radio
-from skyhaul_opt.instance.model import Instance, RadioLayout
-from skyhaul_opt.margins import capacity_clear, sector_clear
+from skyhaul_opt.instance.model import Instance
 
 
 @dataclass
@@ -133,135 +140,6 @@ class Tables:
         }
 
 
-def _node_arrays(instance: Instance, grid: Discretization):
-    apps = instance.app_positions
-    stations = np.array([[s.x, s.y] for s in instance.sites], dtype=float)
-    positions = np.vstack([stations, apps, grid.sites])
-    count = len(stations)
-    kind = np.concatenate(
-        [np.full(count, GS), np.full(len(apps), APP), np.full(len(grid.sites), SITE)]
-    ).astype(int)
-    site_of = np.concatenate(
-        [np.full(count, -1), np.full(len(apps), -1), np.arange(len(grid.sites))]
-    )
-    return kind, positions, site_of
-
-
-def _candidate_links(instance, kind, positions):
-    reach = float(instance.profile.max_range(instance.profile.threshold))
-    safety = instance.flight.safety_distance
-    n = len(kind)
-    i, j = np.triu_indices(n, k=1)
-    delta = positions[j] - positions[i]
-    length = np.hypot(delta[:, 0], delta[:, 1])
-    both_apps = (kind[i] == APP) & (kind[j] == APP)
-    both_apps |= (kind[i] == GS) & (kind[j] == GS)  # no GS-GS link either: a GS is no transit
-    too_close = (kind[i] == SITE) & (kind[j] == SITE) & (length < safety)
-    keep = (length <= reach) & (length > 0) & ~both_apps & ~too_close
-    conflicts = np.column_stack([i[too_close], j[too_close]])
-    return np.column_stack([i[keep], j[keep]]), length[keep], conflicts
-
-
-def node_layouts(instance: Instance, kind: np.ndarray) -> list[tuple[np.ndarray, RadioLayout]]:
-    """The radio layout of each yawed node: a node mask per GS site, then the relay sites."""
-    found = []
-    for g, site in enumerate(instance.sites):  # GS nodes are 0..G-1, in the sites' order
-        mask = np.zeros(len(kind), dtype=bool)
-        mask[g] = True
-        found.append((mask, site.radios))
-    return [*found, (kind == SITE, instance.relay_radios)]
-
-
-def _yaw_sets(instance: Instance, grid: Discretization, kind: np.ndarray, site_of: np.ndarray):
-    """Yaw variables: (node, yaw) for every GS with finite radios or a choice, and every site.
-
-    A fixed GS with unlimited radios has none (nothing to choose); a candidate one has the
-    single yaw 0, its selection.
-    """
-    nodes, values = [], []
-    for node, node_kind in enumerate(kind):
-        if node_kind == GS:
-            site = instance.sites[node]
-            if not site.radios.unlimited:
-                yaws = grid.yaws_of_gs(node)
-            elif not site.fixed:
-                yaws = np.zeros(1)
-            else:
-                continue
-        elif node_kind == SITE:
-            yaws = grid.site_yaws[site_of[node]]
-        else:
-            continue
-        nodes += [node] * len(yaws)
-        values += list(yaws)
-    return np.array(nodes, dtype=int), np.array(values, dtype=float)
-
-
-def _end_terms(instance, kind, positions, links, yaw_node, yaw_value, end):
-    """Per (link, yaw at this end): yaw variable, radio, off-boresight angle, sector margin kept."""
-    this, other = links[:, end], links[:, 1 - end]
-    bearing = np.arctan2(
-        positions[other, 1] - positions[this, 1], positions[other, 0] - positions[this, 0]
-    )
-    order = np.argsort(yaw_node, kind="stable")
-    sorted_nodes = yaw_node[order]
-    start = np.searchsorted(sorted_nodes, this, side="left")
-    stop = np.searchsorted(sorted_nodes, this, side="right")
-    count = np.maximum(stop - start, 1)  # nodes without yaw variables: one fixed pseudo-yaw
-    link_index = np.repeat(np.arange(len(links)), count)
-    within = np.arange(len(link_index)) - np.repeat(np.cumsum(count) - count, count)
-    has_yaw = np.repeat(stop > start, count)
-    yaw_var = np.full(len(link_index), -1)
-    if len(order):
-        slot = np.minimum(np.repeat(start, count) + within, len(order) - 1)
-        yaw_var = np.where(has_yaw, order[slot], -1)
-    radio = np.full(len(link_index), -1)
-    alpha = np.zeros(len(link_index))
-    clear = np.ones(len(link_index), dtype=bool)
-    for nodes, layout in node_layouts(instance, kind):
-        if layout.unlimited:
-            continue
-        mask = has_yaw & nodes[this[link_index]]
-        args = (bearing[link_index[mask]], yaw_value[yaw_var[mask]], layout.offsets_array)
-        r, a = serving_radio(*args)
-        radio[mask], alpha[mask] = r, a
-        clear[mask] = sector_clear(sector_clearance(*args))
-    return link_index, yaw_var, radio, alpha, clear
-
-
-def _combos(instance, links, length, ends_i, ends_j):
-    """Every yaw pair of every link; capacity 0 where the combo is on an edge."""
-    li, yi, ri, ai, ci = ends_i
-    lj, yj, rj, aj, cj = ends_j
-    count_i = np.bincount(li, minlength=len(links))
-    count_j = np.bincount(lj, minlength=len(links))
-    start_i = np.cumsum(count_i) - count_i
-    start_j = np.cumsum(count_j) - count_j
-    pairs = count_i * count_j
-    link = np.repeat(np.arange(len(links)), pairs)
-    offset = np.arange(len(link)) - np.repeat(np.cumsum(pairs) - pairs, pairs)
-    a = start_i[link] + offset // count_j[link]
-    b = start_j[link] + offset % count_j[link]
-    profile = instance.profile
-    raw = profile.raw(length[link], np.degrees(ai[a]), np.degrees(aj[b]))
-    clear = ci[a] & cj[b] & capacity_clear(profile, raw)
-    capacity = np.where(clear, profile.clip(raw), 0.0)
-    return link, yi[a], yj[b], ri[a], rj[b], capacity
-
-
-def _radio_groups(kind, unlimited, links, combo_link, combo_yaw, combo_radio, end):
-    """Radio-group ids for one end of every combo, and per group its node and yaw variable."""
-    node = links[combo_link, end]
-    # group key: a sited/GS radio is (yaw var, radio); an app is its node; a dedicated GS
-    # radio is its link.
-    dedicated = (kind[node] == GS) & unlimited[node]
-    app = kind[node] == APP
-    key = np.where(
-        app, -1 - node, np.where(dedicated, -(10**9) - combo_link, combo_yaw * 4096 + combo_radio)
-    )
-    return node, key
-
-
 def build_tables(
     instance: Instance,
     grid: Discretization,
@@ -300,7 +178,7 @@ def build_tables(
     Tables
         The model data.
     """
-    kind, _, _ = _node_arrays(instance, grid)
+    kind, _, _ = node_arrays(instance, grid)
     alive = kind == SITE
     while True:
         tables = _build(
@@ -316,26 +194,26 @@ def build_tables(
 
 
 def _build(instance, grid, target, relay_limit, alive_sites, session_nodes, splittable) -> Tables:
-    kind, positions, site_of = _node_arrays(instance, grid)
-    links, length, conflicts = _candidate_links(instance, kind, positions)
+    kind, positions, site_of = node_arrays(instance, grid)
+    links, length, conflicts = candidate_links(instance, kind, positions)
     reductions = {"sites_generated": int(np.sum(kind == SITE))}
     sessions = instance.sessions
     demands = np.array([s.demand for s in sessions])
     need = 0.0 if target is None or splittable else target
 
     for _ in range(len(kind) + 1):
-        yaw_node, yaw_value = _yaw_sets(instance, grid, kind, site_of)
+        yaw_node, yaw_value = yaw_sets(instance, grid, kind, site_of)
         keep_yaw = (kind[yaw_node] != SITE) | alive_sites[yaw_node]
         yaw_node, yaw_value = yaw_node[keep_yaw], yaw_value[keep_yaw]
         ok = ~((kind[links[:, 0]] == SITE) & ~alive_sites[links[:, 0]])
         ok &= ~((kind[links[:, 1]] == SITE) & ~alive_sites[links[:, 1]])
         links_now, length_now = links[ok], length[ok]
-        ends_i = _end_terms(instance, kind, positions, links_now, yaw_node, yaw_value, 0)
-        ends_j = _end_terms(instance, kind, positions, links_now, yaw_node, yaw_value, 1)
-        combo = _combos(instance, links_now, length_now, ends_i, ends_j)
+        ends_i = end_terms(instance, kind, positions, links_now, yaw_node, yaw_value, 0)
+        ends_j = end_terms(instance, kind, positions, links_now, yaw_node, yaw_value, 1)
+        combo = link_combos(instance, links_now, length_now, ends_i, ends_j)
         c_link, c_yi, c_yj, c_ri, c_rj, c_cap = combo
         # the smallest demand that may use each link: sessions of its app ends, or all
-        user_demand = _smallest_user_demand(instance, kind, links_now, demands)
+        user_demand = smallest_user_demand(instance, kind, links_now, demands)
         useful = c_cap > 0
         if need > 0:
             useful &= c_cap >= need * user_demand[c_link] * (1 - 1e-12)
@@ -367,10 +245,9 @@ def _build(instance, grid, target, relay_limit, alive_sites, session_nodes, spli
         reductions,
     )
 
-    unlimited = np.zeros(len(kind), dtype=bool)
-    unlimited[np.flatnonzero(kind == GS)] = [s.radios.unlimited for s in instance.sites]
-    node_i, key_i = _radio_groups(kind, unlimited, links_now, c_link, c_yi, c_ri, 0)
-    node_j, key_j = _radio_groups(kind, unlimited, links_now, c_link, c_yj, c_rj, 1)
+    unlimited = unlimited_stations(instance, kind)
+    node_i, key_i = radio_groups(kind, unlimited, links_now, c_link, c_yi, c_ri, 0)
+    node_j, key_j = radio_groups(kind, unlimited, links_now, c_link, c_yj, c_rj, 1)
     keys, inverse = np.unique(np.concatenate([key_i, key_j]), return_inverse=True)
     group_i, group_j = inverse[: len(key_i)], inverse[len(key_i) :]
     radio_node = np.zeros(len(keys), dtype=int)
@@ -415,16 +292,4 @@ def _build(instance, grid, target, relay_limit, alive_sites, session_nodes, spli
         conflicts=conflicts,
         reductions=reductions,
         splittable=splittable,
-    )
-
-
-def _smallest_user_demand(instance, kind, links, demands):
-    """Per link, the smallest demand of a session that could route over it."""
-    app_demand = np.full(len(kind), np.inf)
-    for index, app in enumerate(instance.applications, start=len(instance.sites)):
-        app_demand[index] = min(s.demand for s in instance.sessions if s.app == app.id)
-    smallest = demands.min() if len(demands) else 0.0
-    i, j = links[:, 0], links[:, 1]
-    return np.where(
-        kind[i] == APP, app_demand[i], np.where(kind[j] == APP, app_demand[j], smallest)
     )

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from skyhaul_opt.formulations.kinds import ANY_GS, GS
+from skyhaul_opt.formulations.nodes import terminal_nodes
 from skyhaul_opt.formulations.tables import Tables
 
 
@@ -79,7 +80,9 @@ def _aim_columns(tables: Tables, variant: Variant) -> tuple[np.ndarray, np.ndarr
     """
     apps, links = [], []
     ends = tables.link_ends
-    for index, app in enumerate(tables.instance.applications, start=len(tables.gs_nodes)):
+    node_of = terminal_nodes(tables.instance)
+    for app in tables.instance.applications:
+        index = node_of[app.id]
         if len(app.directions) < 2 and not variant.splittable:
             continue
         incident = np.flatnonzero((ends[:, 0] == index) | (ends[:, 1] == index))
@@ -120,8 +123,7 @@ def terminals(tables: Tables) -> tuple[np.ndarray, np.ndarray]:
     """
     stations = tables.gs_nodes
     gs_end = int(stations[0]) if len(stations) == 1 else ANY_GS
-    first_app = len(stations)
-    app_node = {app.id: index for index, app in enumerate(tables.instance.applications, first_app)}
+    app_node = terminal_nodes(tables.instance)
     sources, sinks = [], []
     for session in tables.sessions:
         app = app_node[session.app]
