@@ -15,13 +15,13 @@ from skyhaul_opt.instance import read_instance
 from skyhaul_opt.migration import read_plan
 from skyhaul_opt.missions import Home, MissionOptions, export_missions, parse_utc, write_export
 from skyhaul_opt.missions.autopilot import read_vehicle_params
-from skyhaul_opt.missions.build import DEFAULT_MAX_START_SKEW_S, MIN_MARGIN_S
 from skyhaul_opt.missions.export import MIN_FENCE_MARGIN_M
+from skyhaul_opt.missions.options import DEFAULT_MAX_START_SKEW_S, MIN_MARGIN_S
 from skyhaul_opt.missions.utc_time import MIN_LEAD_S, check_lead
 from skyhaul_opt.missions.write import check_export_folder
 
 if TYPE_CHECKING:
-    from skyhaul_opt.missions.build import Sync
+    from skyhaul_opt.missions.options import Sync
 
 MAX_MARGIN_S = 3600.0  # an hour of slack per phase is already far more than any autopilot needs
 

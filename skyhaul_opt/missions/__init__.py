@@ -7,8 +7,8 @@ Data flow: a checked migration plan (:mod:`skyhaul_opt.migration`) -> per-vehicl
 followed are those of ``MISSIONS.md``, checked against QGC, ArduPilot and PX4.
 """
 
-from skyhaul_opt.missions.build import Home, MissionOptions
 from skyhaul_opt.missions.export import export_missions
+from skyhaul_opt.missions.options import Home, MissionOptions
 from skyhaul_opt.missions.utc_time import parse_utc
 from skyhaul_opt.missions.write import write_export
 

@@ -38,17 +38,16 @@ leaves at most 1 s before its barrier; the margin is at least 2 s to cover that.
 
 from __future__ import annotations
 
-import datetime as dt
 import math
 from dataclasses import dataclass, field
-from typing import Literal, cast
+from typing import cast
 
-from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance.geodesy import LocalFrame
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.migration.plan import YAW_RATE_DEG_S
 from skyhaul_opt.migration.plan_file import PlanFile, VehicleSpec
-from skyhaul_opt.missions.autopilot import DEFAULTS, AutopilotModel
+from skyhaul_opt.missions.autopilot import AutopilotModel
+from skyhaul_opt.missions.barriers import TIME_TOLERANCE_S, Barrier
 from skyhaul_opt.missions.flight import reach_times
 from skyhaul_opt.missions.items import (
     CONDITION_YAW,
@@ -68,31 +67,7 @@ from skyhaul_opt.missions.items import (
     compass_heading,
     rounded,
 )
-
-Firmware = Literal["ardupilot", "px4"]
-Sync = Literal["utc", "hold"]
-MIN_MARGIN_S = 2.0
-TIME_TOLERANCE_S = 1e-6
-DEFAULT_MAX_START_SKEW_S = 5.0
-PX4_ACCEPTANCE_M = 2.0  # written into every PX4 waypoint (NAV_ACC_RAD's 10 m cuts phases short)
-
-
-@dataclass(frozen=True)
-class Home:
-    """A vehicle's home: where frame-3 altitudes are measured from."""
-
-    lat: float
-    lon: float
-    amsl: float
-
-
-@dataclass(frozen=True)
-class Barrier:
-    """A synchronization point: seconds after the start, and its UTC time if any."""
-
-    name: str
-    at_s: float
-    utc: dt.datetime | None = None
+from skyhaul_opt.missions.options import PX4_ACCEPTANCE_M, Home, MissionOptions
 
 
 @dataclass
@@ -106,141 +81,6 @@ class VehicleMission:
     items: list[MissionItem]
     departures_s: list[float] = field(default_factory=list)
     rally: MissionItem | None = None  # where a failsafe return goes (its own slot and layer)
-
-
-@dataclass(frozen=True)
-class MissionOptions:
-    """How to turn a plan into missions.
-
-    Attributes
-    ----------
-    firmware
-        ``"ardupilot"`` (ArduCopter) or ``"px4"``.
-    sync
-        ``"hold"`` (default: computed hold times) or ``"utc"`` (ArduPilot ``NAV_DELAY`` to UTC
-        times; needs ``start_utc``).
-    start_utc
-        The UTC time of the plan's t = 0 (``sync="utc"``).
-    margin_s
-        Slack added to every phase (s); ``None``: the smallest that covers the start skew and
-        the difference between the plan's speeds and the vehicle's (see :func:`auto_margin`).
-    homes
-        Vehicles whose home is not the GS take-off point or their depot slot.
-    model
-        How the vehicles fly (:mod:`.autopilot`): ``None`` for the firmware's defaults, or
-        the model of the user's parameter file.
-    max_start_skew_s
-        The export checks every vehicle starting up to this late against the others.
-    """
-
-    firmware: Firmware = "ardupilot"
-    sync: Sync = "hold"
-    start_utc: dt.datetime | None = None
-    margin_s: float | None = None
-    homes: dict[str, Home] = field(default_factory=dict)
-    model: AutopilotModel | None = None
-    max_start_skew_s: float = DEFAULT_MAX_START_SKEW_S
-
-    @property
-    def vehicle_model(self) -> AutopilotModel:
-        """The model the vehicles fly by: the given one, or the firmware's defaults."""
-        return self.model if self.model is not None else DEFAULTS[self.firmware]
-
-    def check(self) -> None:
-        """Refuse combinations the autopilots cannot fly."""
-        if self.sync == "utc" and self.firmware == "px4":
-            raise InputError(
-                "<argument>", "sync", "PX4 has no absolute-time delay; use sync='hold'"
-            )
-        if self.sync == "utc" and self.start_utc is None:
-            raise InputError("<argument>", "start_utc", "sync='utc' needs the start time")
-        if self.model is not None and self.model.firmware != self.firmware:
-            raise InputError(
-                "<argument>",
-                "model",
-                f"is a {self.model.firmware} model, the export is for {self.firmware}",
-            )
-        if self.margin_s is not None and not (
-            math.isfinite(self.margin_s) and self.margin_s >= MIN_MARGIN_S
-        ):
-            raise InputError(
-                "<argument>",
-                "margin_s",
-                f"must be at least {MIN_MARGIN_S:g} s (holds are whole seconds), got"
-                f" {self.margin_s:g}",
-            )
-        if not (math.isfinite(self.max_start_skew_s) and 0 <= self.max_start_skew_s <= 600):
-            raise InputError(
-                "<argument>",
-                "max_start_skew_s",
-                f"must lie in [0, 600] s, got {self.max_start_skew_s:g}",
-            )
-
-
-def barriers(
-    plan: PlanFile, margin_s: float, start_utc: dt.datetime | None, lengths: list[float]
-) -> list[Barrier]:
-    """The start and the ends of the three movement phases, each with its margin.
-
-    ``lengths`` are the phases' durations the vehicles need (at least the plan's): barrier
-    ``k`` is barrier ``k - 1`` plus phase ``k``'s length plus the margin, rounded up to a
-    whole second.
-    """
-    if len(plan.phases) != 4:
-        raise InputError(plan.instance, "phases", f"expected 4 phases, got {len(plan.phases)}")
-    out = [Barrier("start", 0.0)]
-    for phase, length in zip(plan.phases[:3], lengths, strict=True):
-        out.append(Barrier(phase.name, float(math.ceil(out[-1].at_s + length + margin_s))))
-    if start_utc is not None:
-        start = start_utc.replace(microsecond=0)
-        if start < start_utc:
-            start += dt.timedelta(seconds=1)
-        return [Barrier(b.name, b.at_s, start + dt.timedelta(seconds=b.at_s)) for b in out]
-    return out
-
-
-def _own_durations(
-    vehicle: VehicleSpec, instance: Instance, operating: float, lift: float = 0.0
-) -> list[float]:
-    """The vehicle's climb, flight and descent times (s).
-
-    ``lift`` is its home's elevation above the GS take-off point: a vehicle launched from a
-    lower home climbs farther.
-    """
-    flight = instance.flight
-    z0 = lift if vehicle.start.on_ground else operating
-    z1 = 0.0 if vehicle.end.on_ground else operating
-    layer = vehicle.layer_altitude_m
-    return [
-        abs(layer - z0) / flight.climb_rate,
-        vehicle.distance_m / flight.horizontal_speed,
-        abs(layer - z1) / flight.climb_rate,
-    ]
-
-
-def check_plan_timing(
-    plan: PlanFile, instance: Instance, lifts: dict[str, float] | None = None
-) -> None:
-    """The plan's phases must leave every vehicle time for its own moves at these speeds.
-
-    ``lifts`` gives, per vehicle, its home's elevation above the GS take-off point (0 when
-    missing): a launch from a lower home needs a longer climb.
-    """
-    lifts = lifts or {}
-    for vehicle in plan.vehicles:
-        own = _own_durations(
-            vehicle, instance, plan.operating_altitude_m, lifts.get(vehicle.id, 0.0)
-        )
-        for k, (phase, need) in enumerate(zip(plan.phases[:3], own, strict=True)):
-            length = phase.end_s - phase.start_s
-            if need > length + TIME_TOLERANCE_S:
-                raise InputError(
-                    plan.instance,
-                    f"phases[{k}]",
-                    f"lasts {length:.1f} s but {vehicle.id} needs {need:.1f} s at the"
-                    f" instance's speeds ({instance.source}) from its home: plan, instance and"
-                    " homes do not match",
-                )
 
 
 class _Builder:

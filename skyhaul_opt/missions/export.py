@@ -19,14 +19,8 @@ from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.migration.moves import depot_slots
 from skyhaul_opt.migration.plan_file import PlanFile
 from skyhaul_opt.missions.autopilot import plan_model
-from skyhaul_opt.missions.build import (
-    MissionOptions,
-    VehicleMission,
-    barriers,
-    check_plan_timing,
-    expected_durations,
-    vehicle_mission,
-)
+from skyhaul_opt.missions.barriers import barriers, check_plan_timing
+from skyhaul_opt.missions.build import VehicleMission, expected_durations, vehicle_mission
 from skyhaul_opt.missions.flight_check import (
     UnsafeExportError,
     auto_margin,
@@ -34,6 +28,7 @@ from skyhaul_opt.missions.flight_check import (
 )
 from skyhaul_opt.missions.items import NAV_LAND, NAV_TAKEOFF
 from skyhaul_opt.missions.manifest import manifest as build_manifest
+from skyhaul_opt.missions.options import MissionOptions
 from skyhaul_opt.missions.qgc_plan import plan_document, plan_text
 from skyhaul_opt.missions.strict import ParsedItem, parse_plan, parse_rally, parse_wpl
 from skyhaul_opt.missions.wpl import wpl_text

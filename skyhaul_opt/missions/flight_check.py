@@ -15,8 +15,9 @@ from dataclasses import dataclass
 from skyhaul_opt.errors import SkyhaulError
 from skyhaul_opt.migration.safety import check_separation
 from skyhaul_opt.missions.autopilot import AutopilotModel
-from skyhaul_opt.missions.build import MIN_MARGIN_S, start_position
+from skyhaul_opt.missions.build import start_position
 from skyhaul_opt.missions.flight import LateAtBarrierError, flown_trajectory
+from skyhaul_opt.missions.options import MIN_MARGIN_S
 
 
 class UnsafeExportError(SkyhaulError):

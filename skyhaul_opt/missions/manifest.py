@@ -6,7 +6,7 @@ Notes and warnings name the parameters of the firmware the files were exported f
 from __future__ import annotations
 
 from skyhaul_opt.instance.model import Instance
-from skyhaul_opt.missions.build import PX4_ACCEPTANCE_M, MissionOptions
+from skyhaul_opt.missions.options import PX4_ACCEPTANCE_M, MissionOptions
 
 SYNC_DESCRIPTION = {
     "utc": "NAV_DELAY to absolute UTC times (ArduPilot): every vehicle waits for the clock at"
