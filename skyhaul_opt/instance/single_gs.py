@@ -31,5 +31,5 @@ def require_single_gs(instance: Instance, what: str) -> None:
             instance.source,
             "ground_stations",
             f"{what} plans for one ground station at the origin; multi-GS instances"
-            f" ({len(instance.sites)} sites here) can be verified but not yet planned",
+            f" ({len(instance.sites)} sites here) are planned by two-step-assign and milp",
         )

@@ -16,6 +16,7 @@ from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 from skyhaul_opt.configuration.model import Configuration, NodePose
 from skyhaul_opt.geometry import sector_boundaries
 from skyhaul_opt.instance.model import APP_RADIOS, Instance, RadioLayout
+from skyhaul_opt.verifier.links import node_layout
 from skyhaul_opt.verifier.report import VerificationReport
 
 _MARKERS = {
@@ -106,16 +107,17 @@ def plot_network(
 
         _, ax = plt.subplots(figsize=(8, 8))
     nodes = configuration.nodes
-    xy = np.array([[n.x, n.y] for n in nodes.values()])
+    used = {g.id for g in configuration.ground_stations}
+    unused = [s for s in instance.ground_stations if s.id not in used]
+    # the picture spans every node and every unused candidate site
+    xy = np.array([[n.x, n.y] for n in nodes.values()] + [[s.x, s.y] for s in unused])
     extent = float(np.ptp(xy, axis=0).max()) if len(xy) > 1 else 100.0
     extent = max(extent, 50.0)
     size = 0.1 * extent
 
     # radios and sectors
     for gs in configuration.ground_stations:
-        site = instance.site_index.get(gs.id)
-        layout = instance.ground_station if site is None else site.radios
-        _draw_radios(ax, gs, layout, size, "black")
+        _draw_radios(ax, gs, node_layout(instance, configuration, gs.id), size, "black")
     for relay in configuration.relays:
         _draw_radios(ax, relay, instance.relay_radios, size, "tab:blue")
     for app in configuration.applications:
@@ -185,8 +187,6 @@ def plot_network(
             ),
         )
 
-    used = {g.id for g in configuration.ground_stations}
-    unused = [s for s in instance.ground_stations if s.id not in used]
     if unused:  # candidate sites the configuration leaves out: hollow squares
         ax.scatter(
             [s.x for s in unused],
@@ -203,7 +203,6 @@ def plot_network(
             0,
             Line2D([], [], ls="", marker="s", mfc="none", color="black", label="unused GS site"),
         )
-        xy = np.vstack([xy, [[s.x, s.y] for s in unused]])
 
     centre = (xy.min(axis=0) + xy.max(axis=0)) / 2
     half = 0.5 * extent + 0.15 * extent
