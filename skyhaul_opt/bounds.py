@@ -59,14 +59,25 @@ def chain_lower_bound(instance: Instance) -> int | None:
     """
     bound = 0
     for session in instance.sessions:
-        reach = float(instance.profile.max_range(session.demand))
-        if not math.isfinite(reach) or reach <= 0:
+        # every route ends at some GS
+        relays = chain_relays(instance.profile, instance.gs_distance(session.app), session.demand)
+        if relays is None:
             return None
-        radius = instance.gs_distance(session.app)  # every route ends at some GS
-        # a relative tolerance keeps r = n * reach (exactly n hops) from rounding up
-        hops = max(1, math.ceil(radius / reach - 1e-9))
-        bound = max(bound, hops - 1)
+        bound = max(bound, relays)
     return bound
+
+
+def chain_relays(profile: RadioProfile, distance: float, load: float) -> int | None:
+    """Relays a chain over ``distance`` needs at least when every hop carries ``load``.
+
+    ``ceil(distance / max_range(load)) - 1`` (0 for one hop); ``None`` when no link carries
+    ``load`` at all.
+    """
+    reach = float(profile.max_range(load))
+    if not math.isfinite(reach) or reach <= 0:
+        return None
+    # a relative tolerance keeps r = n * reach (exactly n hops) from rounding up
+    return max(1, math.ceil(distance / reach - 1e-9)) - 1
 
 
 def best_link_capacity(profile: RadioProfile, min_distance: float, free_ends: int = 2) -> float:

@@ -35,6 +35,7 @@ from skyhaul_opt.errors import InputError
 from skyhaul_opt.fileio import dumps_json, read_json
 from skyhaul_opt.geometry import degrees_exact
 from skyhaul_opt.instance.model import GS_ID
+from skyhaul_opt.instance.schema import GS_SECTIONS
 from skyhaul_opt.safe_output import atomic_write_text
 from skyhaul_opt.validation import ID_PATTERN, finite_everywhere, refuse_null, validate
 
@@ -68,7 +69,7 @@ class ConfigurationSpec(pydantic.BaseModel):
         default=None, min_length=1, max_length=limits.MAX_GROUND_STATIONS
     )
 
-    _no_null_gs = refuse_null({"ground_station": "an object", "ground_stations": "an array"})
+    _no_null_gs = refuse_null(GS_SECTIONS)
 
     relays: list[PoseSpec] = pydantic.Field(default_factory=list)
     applications: list[PoseSpec]
@@ -125,10 +126,13 @@ def configuration_from_spec(spec: ConfigurationSpec, source: str) -> Configurati
     else:
         assert spec.ground_stations is not None
         stations = spec.ground_stations
-    for group in ("ground_stations", "relays", "applications"):
-        if group == "ground_stations" and spec.ground_stations is None:
-            continue
-        for index, pose in enumerate(getattr(spec, group)):
+    groups = {
+        "ground_stations": spec.ground_stations or [],
+        "relays": spec.relays,
+        "applications": spec.applications,
+    }
+    for group, poses in groups.items():
+        for index, pose in enumerate(poses):
             where = f"configuration.{group}[{index}]"
             if pose.id in seen:
                 raise InputError(

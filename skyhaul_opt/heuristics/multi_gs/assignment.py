@@ -22,7 +22,7 @@ from collections.abc import Sequence
 import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, milp
 
-from skyhaul_opt.bounds import best_link_capacity
+from skyhaul_opt.bounds import best_link_capacity, chain_relays
 from skyhaul_opt.instance.model import GroundStationSite, Instance
 
 TIE_BREAK_PER_M = 1e-6
@@ -33,11 +33,9 @@ def chain_cost(instance: Instance, app_id: str, site: GroundStationSite, target:
     """Relays a chain from the application to the site needs at least (``inf``: out of reach)."""
     app = instance.application_index[app_id]
     load = max(target, 1e-9) * instance.app_load(app_id)
-    reach = float(instance.profile.max_range(load))
-    if not (math.isfinite(reach) and reach > 0):
-        return math.inf
     distance = math.hypot(app.x - site.x, app.y - site.y)
-    return max(0.0, math.ceil(distance / reach - 1e-9) - 1.0)
+    relays = chain_relays(instance.profile, distance, load)
+    return math.inf if relays is None else float(relays)
 
 
 def assign_applications(
