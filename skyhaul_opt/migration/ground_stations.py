@@ -35,6 +35,11 @@ def depots_of(instance: Instance, new: Configuration) -> list[tuple[float, float
     return [site_of(instance, g.id, g) for g in new.ground_stations]
 
 
+def nearest_depot(depots: list[tuple[float, float]], point: tuple[float, float]) -> int:
+    """Index of the depot nearest ``point`` (the first of equals)."""
+    return min(range(len(depots)), key=lambda k: math.dist(depots[k], point))
+
+
 def gs_moves(instance: Instance, old: Configuration | None, new: Configuration) -> list[Move]:
     """Every GS UAV's move: staying (its yaw may change), launching or landing at its site.
 
@@ -55,10 +60,12 @@ def gs_moves(instance: Instance, old: Configuration | None, new: Configuration) 
     before = {g.id: g for g in old.ground_stations} if old is not None else {}
     after = {g.id: g for g in new.ground_stations}
     moves = []
-    for gid, end in after.items():
-        start = before.get(gid)
-        here = site_of(instance, gid, end)
-        from_id = None if start is None and old is not None else gid  # a launch mid-migration
+    for gid in [*after, *(g for g in before if g not in after)]:
+        start, end = before.get(gid), after.get(gid)
+        pose = end if end is not None else start
+        assert pose is not None  # every id is in one of the two
+        here = site_of(instance, gid, pose)
+        launch_mid_migration = start is None and old is not None
         moves.append(
             Move(
                 gid,
@@ -66,28 +73,13 @@ def gs_moves(instance: Instance, old: Configuration | None, new: Configuration) 
                 here,
                 here,
                 start_on_ground=start is None,
-                yaw_start=(start or end).yaw,
-                yaw_end=end.yaw,
-                from_id=from_id,
-                to_id=gid,
+                end_on_ground=end is None,
+                yaw_start=(start or pose).yaw,
+                yaw_end=pose.yaw,
+                from_id=None if launch_mid_migration else gid,
+                to_id=None if end is None else gid,
             )
         )
-    for gid, start in before.items():
-        if gid not in after:
-            here = site_of(instance, gid, start)
-            moves.append(
-                Move(
-                    gid,
-                    "gs",
-                    here,
-                    here,
-                    end_on_ground=True,
-                    yaw_start=start.yaw,
-                    yaw_end=start.yaw,
-                    from_id=gid,
-                    to_id=None,
-                )
-            )
     return moves
 
 

@@ -23,7 +23,13 @@ import numpy as np
 from skyhaul_opt.configuration.model import Configuration, NodePose
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance.model import Instance
-from skyhaul_opt.migration.ground_stations import depots_of, gs_moves, site_of, with_dummies
+from skyhaul_opt.migration.ground_stations import (
+    depots_of,
+    gs_moves,
+    nearest_depot,
+    site_of,
+    with_dummies,
+)
 from skyhaul_opt.migration.matching import Matching, distances, m2bm
 from skyhaul_opt.migration.move import Move
 
@@ -153,10 +159,7 @@ def plan_moves(
             occupied += [(n.x, n.y) for n in (*configuration.relays, *configuration.applications)]
     # every depot offers slots for all the launches and returns; an application launching
     # from the ground takes a slot at the depot nearest its position
-    home = [
-        min(range(len(depots)), key=lambda k: math.dist(depots[k], (a.x, a.y)))
-        for a in new.applications
-    ]
+    home = [nearest_depot(depots, (a.x, a.y)) for a in new.applications]
     launch_slots: list[tuple[float, float]] = []
     return_slots: list[tuple[float, float]] = []
     app_slot: dict[int, tuple[float, float]] = {}

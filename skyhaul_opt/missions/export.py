@@ -16,6 +16,7 @@ from typing import Literal, cast
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance.geodesy import LocalFrame
 from skyhaul_opt.instance.model import Instance
+from skyhaul_opt.migration.ground_stations import nearest_depot
 from skyhaul_opt.migration.moves import depot_slots
 from skyhaul_opt.migration.plan_file import PlanFile
 from skyhaul_opt.missions.autopilot import plan_model
@@ -94,7 +95,7 @@ def rally_slots(plan: PlanFile, instance: Instance) -> dict[str, tuple[float, fl
     for v in plan.vehicles:
         if v.id not in slots:
             here = (v.end.x, v.end.y)
-            nearest[min(depots, key=lambda d: math.dist(d, here))].append(v.id)
+            nearest[depots[nearest_depot(depots, here)]].append(v.id)
     for depot, rest in nearest.items():
         found = depot_slots(instance, depot, len(rest), occupied)
         occupied += found
