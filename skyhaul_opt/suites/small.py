@@ -21,12 +21,11 @@ another instance's filter draws more.
 
 from __future__ import annotations
 
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 
-from skyhaul_opt.errors import SkyhaulError
-from skyhaul_opt.suites.draws import scattered_applications
+from skyhaul_opt.suites.draws import method_serves, scattered_applications
 
 APP_COUNTS = (1, 2, 3, 4)
 RELAY_RADIOS = (2, 3)
@@ -56,19 +55,7 @@ def known_feasible(document: dict[str, Any], max_relays: int = MAX_RELAYS) -> bo
     max_relays
         The most relays the MaxCap configuration may use.
     """
-    from skyhaul_opt.bounds import chain_lower_bound
-    from skyhaul_opt.instance import instance_from_document
-    from skyhaul_opt.solving import solve
-
-    instance = instance_from_document(document)
-    bound = chain_lower_bound(instance)
-    if bound is None or bound > max_relays:  # a cheap proof that MaxCap needs more
-        return False
-    try:
-        result = solve(instance, "maxcap", 1.0)
-    except SkyhaulError:  # refused (a work limit)
-        return False
-    return result.feasible and cast(int, result.relays) <= max_relays  # feasible: a report
+    return method_serves(document, "maxcap", max_relays)
 
 
 def small_document(seed: int, apps: int, radios: int, draw: int) -> dict[str, Any]:

@@ -18,11 +18,11 @@ draw))``, so the suite does not change when another instance's filter draws more
 from __future__ import annotations
 
 import math
-from typing import Any, cast
+from typing import Any
 
 import numpy as np
 
-from skyhaul_opt.errors import SkyhaulError
+from skyhaul_opt.suites.draws import method_serves, scattered_applications
 
 APP_COUNTS = (2, 3, 4)
 SITE_COUNTS = (2, 3)
@@ -64,24 +64,10 @@ def _sites(rng: np.random.Generator, count: int, uplink: bool) -> list[dict[str,
 def _applications(
     rng: np.random.Generator, count: int, sites: list[dict[str, Any]]
 ) -> list[dict[str, Any]]:
-    apps: list[dict[str, Any]] = []
-    while len(apps) < count:
-        home = sites[int(rng.integers(len(sites)))]
-        r = float(rng.uniform(*APP_DISTANCE_M))
-        theta = math.radians(float(rng.uniform(0.0, 360.0)))
-        x, y = home["x"] + r * math.cos(theta), home["y"] + r * math.sin(theta)
-        others = [(a["x"], a["y"]) for a in apps] + [(s["x"], s["y"]) for s in sites]
-        if any(math.hypot(x - ox, y - oy) < MIN_GAP_M for ox, oy in others):
-            continue
-        apps.append(
-            {
-                "id": f"A{len(apps) + 1}",
-                "x": round(x, 3),
-                "y": round(y, 3),
-                "demand_mbps": int(rng.integers(DEMAND_MBPS[0], DEMAND_MBPS[1] + 1)),
-            }
-        )
-    return apps
+    centres = [(s["x"], s["y"]) for s in sites]
+    return scattered_applications(
+        rng, count, APP_DISTANCE_M, DEMAND_MBPS, MIN_GAP_M, centres=centres, avoid=centres
+    )
 
 
 def known_feasible(document: dict[str, Any], max_relays: int = MAX_RELAYS) -> bool:
@@ -94,15 +80,7 @@ def known_feasible(document: dict[str, Any], max_relays: int = MAX_RELAYS) -> bo
     max_relays
         The most relays the configuration may use.
     """
-    from skyhaul_opt.instance import instance_from_document
-    from skyhaul_opt.solving import solve
-
-    instance = instance_from_document(document)
-    try:
-        result = solve(instance, "two-step-assign", 1.0)
-    except SkyhaulError:  # refused (a work limit)
-        return False
-    return result.feasible and cast(int, result.relays) <= max_relays
+    return method_serves(document, "two-step-assign", max_relays)
 
 
 def small_multi_document(seed: int, apps: int, sites: int, draw: int) -> dict[str, Any]:
