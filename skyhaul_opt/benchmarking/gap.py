@@ -49,6 +49,13 @@ MEASURING_METHODS = tuple(
 )
 # the multi-GS heuristics, which a multi-GS instance gets instead of the above
 MULTI_GS_METHODS = tuple(m.name for m in METHODS.values() if not m.exact and m.multi_gs)
+
+
+def methods_for(multi_gs: bool) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """The relay-minimizing and the lambda-measuring methods a gap run compares."""
+    return (MULTI_GS_METHODS, ()) if multi_gs else (MIN_RELAY_METHODS, MEASURING_METHODS)
+
+
 FIELDS = (
     "instance",
     "apps",
@@ -91,11 +98,9 @@ def _gap(run: MethodRun, milp: MethodRun) -> tuple[int | None, float | None, boo
 def gap_task(path: Path, parameters: GapParameters) -> TaskResult:
     """All methods, the seeded MILP and the bounds on one instance."""
     instance = read_instance(path)
-    if instance.multi_gs:
-        runs = [run_method(instance, m, 1.0) for m in MULTI_GS_METHODS]
-    else:
-        runs = [run_method(instance, m, 1.0) for m in MIN_RELAY_METHODS]
-        runs += [run_method(instance, m) for m in MEASURING_METHODS]
+    relay_methods, measuring_methods = methods_for(instance.multi_gs)
+    runs = [run_method(instance, m, 1.0) for m in relay_methods]
+    runs += [run_method(instance, m) for m in measuring_methods]
     seeds = tuple(r.configuration for r in runs if r.configuration is not None)
     milp = run_method(
         instance,
@@ -133,9 +138,7 @@ def gap_task(path: Path, parameters: GapParameters) -> TaskResult:
     rows = []
     for run in [*runs, milp]:
         gap, pct, optimal = (
-            _gap(run, milp)
-            if run.method in (*MIN_RELAY_METHODS, *MULTI_GS_METHODS, "milp")
-            else (None, None, None)
+            _gap(run, milp) if run.method in (*relay_methods, "milp") else (None, None, None)
         )
         rows.append(
             {

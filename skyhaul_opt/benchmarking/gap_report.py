@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from pathlib import Path
 
-from skyhaul_opt.benchmarking.gap import MEASURING_METHODS, MIN_RELAY_METHODS, MULTI_GS_METHODS
+from skyhaul_opt.benchmarking.gap import MULTI_GS_METHODS, methods_for
 from skyhaul_opt.benchmarking.summary import fmt, mean, median, number, values
 from skyhaul_opt.safe_output import atomic_write_text
 
@@ -40,8 +40,7 @@ def gap_markdown(rows: Sequence[dict], times: Sequence[dict], context: dict) -> 
     methods = _by_method(rows)
     # a multi-GS suite has the multi-GS methods instead of the single-GS ones
     multi = any(m in methods for m in MULTI_GS_METHODS)
-    relay_methods = MULTI_GS_METHODS if multi else MIN_RELAY_METHODS
-    measuring_methods = () if multi else MEASURING_METHODS
+    relay_methods, measuring_methods = methods_for(multi)
     milp_rows = methods.get("milp", [])
     instances = [r["instance"] for r in milp_rows]
     proven = [r for r in milp_rows if r["milp_status"] == "optimal"]
