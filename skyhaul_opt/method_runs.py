@@ -88,6 +88,13 @@ def check_steiner_mst(instance: Instance, params: SteinerMstParams, limits: Work
     check_tree_method(instance, "steiner-mst", max_hop, limits)
 
 
+def check_milp(instance: Instance, params: Any, limits: WorkLimits) -> None:
+    """The MILP's check: a multi-GS instance needs the matrix build (before any seed runs)."""
+    from skyhaul_opt.formulations.milp import check_build
+
+    check_build(instance, "pyomo" if params.solver != "highs" else params.build)
+
+
 def run_min_drone(instance: Instance, target_lambda: float, params, limits, hooks) -> SolverOutput:
     """MinDrone: no relays, the GS yaw that maximizes lambda."""
     return solve_min_drone(instance)
@@ -259,20 +266,21 @@ def milp_seeds(instance: Instance, target_lambda: float, params, hooks: Hooks, s
         return params
     seeds = []
     progress = hooks.progress
+    seed_progress = None if progress is None else (lambda line: progress(f"seed: {line}"))
     runs: tuple[tuple[str, float | None, dict[str, Any]], ...] = (
         ("min-drone", 0.0, {}),
         (
             "two-step",
             None if params.budget is not None else target_lambda,
-            {
-                "budget": params.budget,
-                "time_limit": params.time_limit,
-                "progress": None if progress is None else (lambda line: progress(f"seed: {line}")),
-            },
+            {"budget": params.budget, "time_limit": params.time_limit, "progress": seed_progress},
         ),
     )
     if instance.multi_gs:  # two-step-assign has no budget variant: no seed then
-        assign = {"gs_cost": params.gs_cost, "time_limit": params.time_limit}
+        assign = {
+            "gs_cost": params.gs_cost,
+            "time_limit": params.time_limit,
+            "progress": seed_progress,
+        }
         runs = () if params.budget is not None else (("two-step-assign", target_lambda, assign),)
     for method, target, keywords in runs:
         # a method refusing the instance (a work limit, one-radio relays) gives no seed

@@ -35,6 +35,7 @@ from skyhaul_opt.heuristics.params import (
 )
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.method_runs import (
+    check_milp,
     check_steiner_mst,
     milp_seeds,
     needs_two_radio_relays,
@@ -188,6 +189,7 @@ METHODS: dict[str, Method] = {
             MilpParams,
             MilpStatistics,
             prepare=milp_seeds,
+            check=check_milp,
             exact=True,
             multi_gs=True,
         ),

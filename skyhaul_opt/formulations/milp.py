@@ -129,6 +129,32 @@ class MilpOptions:
         return "pyomo" if self.solver != "highs" else self.build
 
 
+def check_build(instance: Instance, build: str) -> None:
+    """Refuse a multi-GS instance for the Pyomo build, which has one GS.
+
+    Raises
+    ------
+    InputError
+        On ``ground_stations``, naming the matrix build that solves it.
+    """
+    if instance.multi_gs and build == "pyomo":
+        raise InputError(
+            instance.source,
+            "ground_stations",
+            "the Pyomo build of the MILP has one GS; solve multi-GS instances with the matrix"
+            " build (--build matrix, the default, with HiGHS)",
+        )
+
+
+def seed_cost(instance: Instance, seed: Configuration, gs_cost: float) -> float:
+    """A configuration's objective in the minimum-relay MILP (and what a budget counts).
+
+    Its relays plus ``gs_cost`` per candidate GS it uses.
+    """
+    candidates = sum(1 for g in seed.ground_stations if not instance.site_index[g.id].fixed)
+    return seed.relay_count + gs_cost * candidates
+
+
 def _usable_seeds(instance, seeds, variant):
     """Seeds the verifier accepts for this variant, with their lambda, best first."""
     target = 0.0 if variant.target is None else variant.target
@@ -137,14 +163,15 @@ def _usable_seeds(instance, seeds, variant):
         report = verify(instance, seed, target=target, fairness=False)
         if not report.feasible:
             continue
-        if variant.budget is not None and seed.relay_count > variant.budget:
+        cost = seed_cost(instance, seed, variant.gs_cost)
+        if variant.budget is not None and cost > variant.budget + 1e-9:
             continue
-        found.append((seed, report.lam))
+        found.append((seed, report.lam, cost))
     if variant.target is None:
         found.sort(key=lambda item: -item[1])
     else:
-        found.sort(key=lambda item: item[0].relay_count)
-    return found
+        found.sort(key=lambda item: item[2])
+    return [(seed, lam) for seed, lam, _ in found], [cost for _, _, cost in found]
 
 
 def _relay_floor(instance: Instance, options: MilpOptions, grid) -> dict:
@@ -213,25 +240,19 @@ def solve_milp(
     """
     options = options or MilpOptions()
     say = options.report or (lambda _: None)
-    if instance.multi_gs and options.effective_build == "pyomo":
-        raise InputError(
-            instance.source,
-            "ground_stations",
-            "the Pyomo build of the MILP has one GS; solve multi-GS instances with the matrix"
-            " build (--build matrix, the default, with HiGHS)",
-        )
+    check_build(instance, options.effective_build)
     gs_cost = options.gs_cost if instance.multi_gs else 0.0
     variant = (
         Variant(None, budget=options.budget, splittable=options.splittable, gs_cost=gs_cost)
         if options.budget is not None
         else Variant(target_lambda, splittable=options.splittable, gs_cost=gs_cost)
     )
-    seeds = _usable_seeds(instance, options.seeds, variant)
+    seeds, costs = _usable_seeds(instance, options.seeds, variant)
     limits = [
         v for v in (options.relay_limit, instance.max_relays, variant.budget) if v is not None
     ]
-    if seeds and variant.target is not None:
-        limits.append(seeds[0][0].relay_count)
+    if seeds and variant.target is not None:  # the optimum costs no more, so has no more relays
+        limits.append(math.floor(costs[0] + 1e-9))
     relay_limit = min(limits) if limits else None
 
     begin = time.perf_counter()

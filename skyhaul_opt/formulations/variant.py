@@ -22,11 +22,14 @@ def lambda_floor(tables: Tables) -> float:
     exist, which the verifier rightly rejects, so ``lambda`` must be kept positive. Every link
     of a valid configuration has capacity >= the threshold, and a radio carries each session at
     most twice (in and out), so its utilization is <= ``2 sum_k T_k / threshold`` and
-    ``lambda >= threshold / (2 sum_k T_k)``; half of that is a safe floor well above solver
-    tolerances.
+    ``lambda >= threshold / (2 sum_k T_k)``. A GS with an uplink ``U`` carries at most the
+    total demand, so it allows ``lambda >= U / sum_k T_k``. Half of the smaller is a safe
+    floor well above solver tolerances.
     """
     total = sum(s.demand for s in tables.sessions)
-    return 0.25 * tables.instance.profile.threshold / total
+    uplinks = [s.uplink for s in tables.instance.sites if s.uplink is not None]
+    least = min([tables.instance.profile.threshold / 2, *uplinks])
+    return 0.5 * least / total
 
 
 @dataclass(frozen=True)
