@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from skyhaul_opt.formulations.grid import Discretization
+from skyhaul_opt.formulations.grid import Discretization, site_positions
 from skyhaul_opt.formulations.kinds import APP, GS, SITE
 from skyhaul_opt.instance.model import Instance
 
@@ -24,7 +24,7 @@ def terminal_nodes(instance: Instance) -> dict[str, int]:
 def node_arrays(instance: Instance, grid: Discretization):
     """Per node: its kind, position and index into the grid's sites (-1 for GS and apps)."""
     apps = instance.app_positions
-    stations = np.array([[s.x, s.y] for s in instance.sites], dtype=float)
+    stations = site_positions(instance)
     positions = np.vstack([stations, apps, grid.sites])
     count = len(stations)
     kind = np.concatenate(
