@@ -73,7 +73,7 @@ def test_bench_gap_runs_the_multi_gs_methods_on_a_multi_gs_suite(skyhaul, tmp_pa
     out = tmp_path / "gap"
     result = skyhaul(
         "bench", "gap", ROOT / "instances" / "small-multi", "--only", "small-multi-a2-g2-00*",
-        "--out", out, "--time-limit", "20", "--no-progress",
+        "--out", out, "--time-limit", "2", "--no-progress",
     )  # fmt: skip
     assert result.returncode == 0, result.stderr
     rows = (out / "gap.csv").read_text().splitlines()

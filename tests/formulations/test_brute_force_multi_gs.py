@@ -215,7 +215,7 @@ def brute_force_unsplit(instance, grid, target, gs_cost):
             if any(
                 first_hop.setdefault(s.app, _first_hop(s, p)) != _first_hop(s, p)
                 for s, p in zip(instance.sessions, routing, strict=True)
-            ):
+            ) or not _split_possible_aligned(instance, position, [[p] for p in routing], target):
                 continue
             routes = {
                 s.id: (PathShare(p, 1.0),) for s, p in zip(instance.sessions, routing, strict=True)
@@ -280,6 +280,43 @@ def _best_split(instance, configuration, paths, target):
     return routes
 
 
+def _split_possible_aligned(instance, position, paths, target):
+    """Whether path fractions reach the target with every link aligned and on its own radio.
+
+    A relaxation of every yaw choice (capacity falls with the off-boresight angle, and sharing
+    a radio only adds constraints), so when it fails no yaw choice of the topology can work.
+    With one path per session it checks a non-splittable routing's link loads and uplinks.
+    """
+    profile = instance.profile
+    assert profile.b <= 0 and profile.c <= 0 and profile.e <= 0  # what makes it a relaxation
+    columns = [(k, p) for k, ps in enumerate(paths) for p in ps]
+    demand = [s.demand for s in instance.sessions]
+    links = sorted({frozenset(e) for _, p in columns for e in itertools.pairwise(p)}, key=sorted)
+    rows, bounds = [], []
+    for link in links:
+        u, v = sorted(link)
+        rows.append(
+            [target * demand[k] * (link in {frozenset(e) for e in itertools.pairwise(p)})
+             for k, p in columns]
+        )  # fmt: skip
+        bounds.append(float(profile.aligned(math.dist(position[u], position[v]))))
+    for site in instance.sites:
+        if site.uplink is not None:
+            rows.append([target * demand[k] * (site.id in p) for k, p in columns])
+            bounds.append(site.uplink)
+    a_eq = [[float(k == s) for k, _ in columns] for s in range(len(paths))]
+    result = linprog(
+        np.zeros(len(columns)),
+        A_ub=np.array(rows),
+        b_ub=bounds,
+        A_eq=np.array(a_eq),
+        b_eq=np.ones(len(paths)),
+        bounds=[(0, 1)] * len(columns),
+        method="highs",
+    )
+    return result.status == 0
+
+
 def brute_force_split(instance, grid, target, gs_cost):
     """Least score of a verified splittable configuration, or None."""
     best = None
@@ -299,7 +336,7 @@ def brute_force_split(instance, grid, target, gs_cost):
                 ]
                 for s in instance.sessions
             ]
-            if not all(paths):
+            if not all(paths) or not _split_possible_aligned(instance, position, paths, target):
                 continue
             everywhere = {
                 s.id: tuple(PathShare(p, 1.0 / len(ps)) for p in ps)

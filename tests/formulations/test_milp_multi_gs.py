@@ -41,7 +41,7 @@ def test_a_seed_caps_the_relays_by_its_cost_not_its_relay_count():
         gs_cost=14,
         seeds=(with_gs.configuration, alone.configuration),
         auto_seed=False,
-        time_limit=10,
+        time_limit=3,
         threads=1,
     )
     assert result.feasible and result.report.feasible

@@ -75,6 +75,6 @@ def test_milp_serves_an_instance_with_no_more_relays_than_two_step_assign():
     """Both verified at lambda 1; the MILP (seeded by two-step-assign) is never worse."""
     instance = read_instance(FOLDER / "small-multi-a2-g2-00.json")
     assign = solve(instance, "two-step-assign", 1.0)
-    exact = solve(instance, "milp", 1.0, time_limit=30, threads=1)
+    exact = solve(instance, "milp", 1.0, time_limit=5, threads=1)
     assert assign.feasible and exact.feasible, (assign.message, exact.message)
     assert exact.report.feasible and exact.relays <= assign.relays
