@@ -79,6 +79,18 @@ def needs_two_radio_relays(name: str) -> Callable[[Instance, Any, WorkLimits], N
     return check
 
 
+def check_two_step(instance: Instance, params: Any, limits: WorkLimits) -> None:
+    """Two-step's check: two-radio relays; on several GSs, no budget (the paper's greedy)."""
+    needs_two_radio_relays("two-step")(instance, params, limits)
+    if instance.multi_gs and params.budget is not None:
+        raise InputError(
+            instance.source,
+            "ground_stations",
+            "two-step on several ground stations (the paper's greedy) minimizes relays only;"
+            " use method='milp' for a relay budget",
+        )
+
+
 def check_steiner_mst(instance: Instance, params: SteinerMstParams, limits: WorkLimits) -> None:
     """Steiner-MST's check: two-radio relays and a positive maximum hop."""
     needs_two_radio_relays("steiner-mst")(instance, params, limits)
@@ -149,8 +161,24 @@ def _radial(instance: Instance, target_lambda: float, params, limits, hooks, **e
 
 
 def run_two_step(instance: Instance, target_lambda: float, params, limits, hooks) -> SolverOutput:
-    """Two-step: the radial step, then the angular contraction."""
-    return _radial(instance, target_lambda, params, limits, hooks, refine=params.refine)
+    """Two-step: the radial step, then the angular contraction (several GSs: the paper's greedy)."""
+    if not instance.multi_gs:
+        return _radial(instance, target_lambda, params, limits, hooks, refine=params.refine)
+    from skyhaul_opt.heuristics.multi_gs.paper_greedy import solve_paper_greedy
+
+    return _with_init_deploy(
+        lambda: solve_paper_greedy(
+            instance,
+            target_lambda,
+            yaw_step_deg=params.yaw_step_deg,
+            refine=params.refine,
+            stop=params.gs_stop,
+            time_limit=params.time_limit,
+            progress=hooks.progress,
+            limits=limits,
+        ),
+        params,
+    )
 
 
 def run_two_step_assign(

@@ -37,6 +37,7 @@ from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.method_runs import (
     check_milp,
     check_steiner_mst,
+    check_two_step,
     milp_seeds,
     needs_two_radio_relays,
     run_air_part,
@@ -95,6 +96,9 @@ class Method:
     multi_gs
         Whether the method plans for several ground stations (the others refuse multi-GS
         instances before any work).
+    multi_gs_variant
+        Whether the method exists for several ground stations only (on one GS it repeats
+        another method), so single-GS comparisons leave it out.
     """
 
     name: str
@@ -107,6 +111,7 @@ class Method:
     prepare: Callable[..., Any] | None = None
     exact: bool = False
     multi_gs: bool = False
+    multi_gs_variant: bool = False
 
     def maximizes_lambda(self, params: Params) -> bool:
         """Whether this run measures ``lambda`` instead of reaching a target with fewest relays."""
@@ -131,7 +136,8 @@ METHODS: dict[str, Method] = {
             run_two_step,
             TwoStepParams,
             RadialStatistics,
-            check=needs_two_radio_relays("two-step"),
+            check=check_two_step,
+            multi_gs=True,
         ),
         Method(
             "air-part",
@@ -149,6 +155,7 @@ METHODS: dict[str, Method] = {
             TwoStepAssignParams,
             check=needs_two_radio_relays("two-step-assign"),
             multi_gs=True,
+            multi_gs_variant=True,
         ),
         Method(
             "maxcap",

@@ -203,7 +203,7 @@ class Params:
         >>> from skyhaul_opt import MilpParams, TwoStepParams
         >>> TwoStepParams.from_keywords({"yaw_step_deg": 5.0, "refine": False})
         TwoStepParams(budget=None, yaw_step_deg=5.0, init_deploy='multiplier', refine=False,
-        time_limit=None)
+        gs_stop='demands', time_limit=None)
         >>> MilpParams.from_keywords({"ring_step_m": 25}).grid.ring_step_m
         25
         >>> TwoStepParams.from_keywords({"ring_step_m": 25})

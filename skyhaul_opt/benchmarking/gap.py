@@ -16,9 +16,11 @@ The gap of a heuristic is its relays minus the MILP's (absolute, and relative to
 when that is positive); it is exact only where the MILP proved optimality.
 
 On a multi-GS instance (the ``small-multi`` suite) the methods are the multi-GS ones
-(``two-step-assign``) and the multi-sink MILP, seeded with their configurations and floored by
-the chain bound to each application's nearest site; there is no Steiner-MST or grid Steiner
-bound (both have one GS).
+(``two-step``, the paper's greedy with its equal split, and ``two-step-assign``) and the
+multi-sink MILP (non-splittable), seeded with their unsplit configurations and floored by the
+chain bound to each application's nearest site; there is no Steiner-MST or grid Steiner bound
+(both have one GS). An equal split routes sessions over several GSs, which the non-splittable
+MILP cannot: against it, a split configuration's gap may be negative.
 """
 
 from __future__ import annotations
@@ -40,15 +42,17 @@ from skyhaul_opt.methods import METHODS
 MIN_RELAY_METHODS = tuple(
     m.name
     for m in METHODS.values()
-    if not m.exact and not m.multi_gs and not m.maximizes_lambda(m.params())
+    if not m.exact and not m.multi_gs_variant and not m.maximizes_lambda(m.params())
 )
 MEASURING_METHODS = tuple(
     m.name
     for m in METHODS.values()
-    if not m.exact and not m.multi_gs and m.maximizes_lambda(m.params())
+    if not m.exact and not m.multi_gs_variant and m.maximizes_lambda(m.params())
 )
 # the multi-GS heuristics, which a multi-GS instance gets instead of the above
 MULTI_GS_METHODS = tuple(m.name for m in METHODS.values() if not m.exact and m.multi_gs)
+# what only a multi-GS run has (a single-GS run has two-step too)
+MULTI_GS_VARIANTS = tuple(m.name for m in METHODS.values() if m.multi_gs_variant)
 
 
 def methods_for(multi_gs: bool) -> tuple[tuple[str, ...], tuple[str, ...]]:

@@ -156,10 +156,16 @@ def seed_cost(instance: Instance, seed: Configuration, gs_cost: float) -> float:
 
 
 def _usable_seeds(instance, seeds, variant):
-    """Seeds the verifier accepts for this variant, with their lambda, best first."""
+    """Seeds the verifier accepts for this variant, with their lambda, best first.
+
+    A split seed (the paper's equal split over several GSs) is no seed of the non-splittable
+    variant: its relay count need not be reachable without splitting.
+    """
     target = 0.0 if variant.target is None else variant.target
     found = []
     for seed in seeds:
+        if seed.splittable and not variant.splittable:
+            continue
         report = verify(instance, seed, target=target, fairness=False)
         if not report.feasible:
             continue

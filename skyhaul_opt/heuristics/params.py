@@ -43,6 +43,7 @@ def yaw_step_deg() -> Any:
 
 
 INIT_DEPLOY_SOLVERS = ("multiplier", "convex")
+GS_STOPS = ("demands", "utility")
 
 
 def init_deploy() -> Any:
@@ -87,6 +88,12 @@ class TwoStepParams(Params):
     yaw_step_deg: float = yaw_step_deg()
     init_deploy: str = init_deploy()
     refine: bool = refine()
+    gs_stop: str = parameter(
+        "demands",
+        help="several GSs: add candidate GSs until the demands are met (demands, the paper's"
+        " rule) or while the marginal utility rises (utility)",
+        choices=GS_STOPS,
+    )
     time_limit: float | None = time_limit(None, SEARCH_STOPS)
 
 

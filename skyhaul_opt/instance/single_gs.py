@@ -1,8 +1,9 @@
 """The guard for what plans for one GS only (issue 16 is bringing multi-GS planning).
 
-Multi-GS instances are read, written, verified, solved by ``two-step-assign`` and ``milp``,
-migrated and exported; the other methods, the adaptation loop and the benchmarks still assume
-one GS at the origin and refuse them with one line instead of planning for the wrong network.
+Multi-GS instances are read, written, verified, solved by ``two-step`` (the paper's greedy),
+``two-step-assign`` and ``milp``, migrated and exported; the other methods, the adaptation loop
+and the benchmarks still assume one GS at the origin and refuse them with one line instead of
+planning for the wrong network.
 """
 
 from __future__ import annotations
@@ -31,5 +32,6 @@ def require_single_gs(instance: Instance, what: str) -> None:
             instance.source,
             "ground_stations",
             f"{what} plans for one ground station at the origin; multi-GS instances"
-            f" ({len(instance.sites)} sites here) are planned by two-step-assign and milp",
+            f" ({len(instance.sites)} sites here) are planned by two-step, two-step-assign"
+            " and milp",
         )

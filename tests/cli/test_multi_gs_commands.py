@@ -35,12 +35,23 @@ def test_verify_reports_each_sessions_gs_and_the_uplinks(skyhaul):
 
 def test_solve_refuses_a_multi_gs_instance_in_one_line(skyhaul):
     """``skyhaul solve``: exit 2, one line naming the file, ``ground_stations`` and the method."""
-    for method in ("two-step", "min-drone", "lns"):
+    for method in ("air-part", "min-drone", "lns"):
         result = skyhaul("solve", TWO_CLUSTERS, "--method", method)
         assert result.returncode == 2 and result.stdout == ""
         (line,) = result.stderr.splitlines()
         assert line.startswith("two-clusters.json: ground_stations: ")
         assert f'method "{method}" plans for one ground station at the origin' in line
+
+
+def test_two_step_with_a_budget_is_refused_on_several_gss_in_one_line(skyhaul, tmp_path):
+    """``--method two-step --budget 3`` on a multi-GS instance: exit 2, one line, no file."""
+    out = tmp_path / "s.json"
+    twin = ROOT / "instances" / "multi-gs" / "twin-uplinks.json"
+    result = skyhaul("solve", twin, "--method", "two-step", "--budget", "3", "-o", out)
+    assert result.returncode == 2 and result.stdout == "" and not out.exists()
+    (line,) = result.stderr.splitlines()
+    assert line.startswith("twin-uplinks.json: ground_stations: two-step on several ground")
+    assert "--method milp" in line
 
 
 def test_two_step_assign_solves_and_writes_a_multi_gs_solution(skyhaul, tmp_path):
@@ -69,7 +80,7 @@ def test_milp_uses_both_ground_stations_and_the_pyomo_build_refuses(skyhaul, tmp
 
 
 def test_bench_gap_runs_the_multi_gs_methods_on_a_multi_gs_suite(skyhaul, tmp_path):
-    """``skyhaul bench gap`` on one small-multi instance: two-step-assign and the MILP rows."""
+    """``skyhaul bench gap`` on a small-multi instance: the paper's greedy, assignment, MILP."""
     out = tmp_path / "gap"
     result = skyhaul(
         "bench", "gap", ROOT / "instances" / "small-multi", "--only", "small-multi-a2-g2-00*",
@@ -78,10 +89,10 @@ def test_bench_gap_runs_the_multi_gs_methods_on_a_multi_gs_suite(skyhaul, tmp_pa
     assert result.returncode == 0, result.stderr
     rows = (out / "gap.csv").read_text().splitlines()
     methods = [row.split(",")[5] for row in rows[1:]]
-    assert methods == ["two-step-assign", "milp"]
+    assert methods == ["two-step", "two-step-assign", "milp"]
     report = (out / "gap_report.md").read_text()
-    assert "| two-step-assign |" in report and "multi-sink MILP" in report
-    assert "| two-step |" not in report
+    assert "| two-step |" in report and "| two-step-assign |" in report
+    assert "multi-sink MILP" in report and "| air-part |" not in report
 
 
 def test_migrate_and_export_between_gs_sets(skyhaul, tmp_path):
