@@ -1,4 +1,8 @@
-"""Map of a configuration: UAVs, radio sectors, links coloured by air-time, and routes."""
+"""Map of a configuration: UAVs, radio sectors, links coloured by air-time, and routes.
+
+Routes have one colour per session; on a multi-GS instance, one colour per GS in use (each
+share of a split session in the colour of the GS it uses), with the GS marker edged in it.
+"""
 
 from __future__ import annotations
 
@@ -66,6 +70,21 @@ def _draw_radios(ax: Axes, pose: NodePose, layout: RadioLayout, size: float, col
                     lw=0,
                 )
             )
+
+
+def _gs_end(path: tuple[str, ...], stations: set[str]) -> str:
+    """The GS a path reaches (upstream) or leaves (downstream)."""
+    return path[-1] if path[-1] in stations else path[0]
+
+
+def _gs_colours(instance: Instance, configuration: Configuration) -> dict[str, tuple]:
+    """One route colour per GS in use on a multi-GS instance (empty on a single-GS one)."""
+    if not instance.multi_gs:
+        return {}
+    return {
+        g.id: _SESSION_COLOURS[k % len(_SESSION_COLOURS)]
+        for k, g in enumerate(configuration.ground_stations)
+    }
 
 
 def plot_network(
@@ -138,13 +157,17 @@ def plot_network(
         colourbar = ax.figure.colorbar(lines, ax=ax, shrink=0.6, pad=0.02)
         colourbar.set_label("link air-time (load / capacity)")
 
-    # routes, one colour per session, slightly offset so that shared links stay readable
+    # routes, slightly offset so that shared links stay readable: one colour per session, or
+    # on a multi-GS instance one per GS (the GS a share of the session reaches or leaves)
     handles = []
     offset_step = 0.006 * extent
+    gs_colour = _gs_colours(instance, configuration)
     for index, (sid, shares) in enumerate(configuration.routes.items()):
         colour = _SESSION_COLOURS[index % len(_SESSION_COLOURS)]
         shift = (index - (len(configuration.routes) - 1) / 2) * offset_step
         for share in shares:
+            if gs_colour:
+                colour = gs_colour[_gs_end(share.path, used)]
             points = [nodes[n] for n in share.path if n in nodes]
             for a, b in itertools.pairwise(points):
                 dx, dy = b.x - a.x, b.y - a.y
@@ -156,8 +179,11 @@ def plot_network(
                     xytext=(a.x + nx, a.y + ny),
                     arrowprops={"arrowstyle": "->", "color": colour, "lw": 1.3, "ls": "--"},
                 )
-        label = f"route {sid}" + (" (split)" if len(shares) > 1 else "")
-        handles.append(Line2D([], [], color=colour, ls="--", label=label))
+        if not gs_colour:
+            label = f"route {sid}" + (" (split)" if len(shares) > 1 else "")
+            handles.append(Line2D([], [], color=colour, ls="--", label=label))
+    for gs, colour in gs_colour.items():
+        handles.append(Line2D([], [], color=colour, ls="--", label=f"routes via {gs}"))
 
     # UAV markers and labels
     groups = {
@@ -169,6 +195,9 @@ def plot_network(
         if not poses:
             continue
         style = _MARKERS[kind]
+        edges: dict = {"edgecolor": "white"}
+        if gs_colour and kind == "gs":  # each GS edged in its routes' colour
+            edges = {"edgecolor": [gs_colour[p.id] for p in poses], "linewidths": 2.5}
         ax.scatter(
             [p.x for p in poses],
             [p.y for p in poses],
@@ -176,7 +205,7 @@ def plot_network(
             color=style["color"],
             s=90,
             zorder=5,
-            edgecolor="white",
+            **edges,
         )
         for pose in poses:
             ax.annotate(pose.id, (pose.x, pose.y), xytext=(6, 6), textcoords="offset points")

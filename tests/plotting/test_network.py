@@ -1,4 +1,4 @@
-"""``plot_network`` frames every UAV and every unused candidate GS site.
+"""``plot_network`` frames every UAV and unused candidate GS site, and colours routes by GS.
 
 A candidate site that the configuration leaves out is drawn as a hollow square; the axes must
 span it as well as the configuration's nodes (once they did not: the limits were sized on the
@@ -37,3 +37,22 @@ def test_every_node_and_unused_site_is_inside_the_axes(name):
     outside = [(x, y) for x, y in points if not (x0 <= x <= x1 and y0 <= y <= y1)]
     plt.close(ax.figure)
     assert outside == []
+
+
+def test_routes_are_coloured_by_their_gs_on_a_multi_gs_instance():
+    """two-clusters with both GSs: one route colour per GS, and a legend entry per GS.
+
+    No legend entry per session is left.
+    """
+    instance = sk.read_instance(ROOT / "instances" / "multi-gs" / "two-clusters.json")
+    solution = sk.read_solution(ROOT / "tests" / "data" / "multi_gs" / "two-clusters-both-gs.json")
+    configuration = solution.configuration
+    ax = sk.plot_network(instance, configuration, sk.verify(instance, configuration))
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert "routes via GS" in labels and "routes via GS-EAST" in labels
+    assert not any(label.startswith("route ") for label in labels)
+    arrows = {
+        tuple(a.arrow_patch.get_edgecolor()[:3]) for a in ax.texts if a.arrow_patch is not None
+    }
+    assert len(arrows) == 2  # GS's colour and GS-EAST's
+    plt.close(ax.figure)
