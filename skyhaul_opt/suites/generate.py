@@ -45,6 +45,12 @@ def _medium(seed: int) -> list[dict[str, Any]]:
     return medium_documents(seed)
 
 
+def _paradise_multi(seed: int) -> list[dict[str, Any]]:
+    from skyhaul_opt.suites.paradise_multi import paradise_multi_documents
+
+    return paradise_multi_documents(seed)
+
+
 def _paradise(rule: GsRadios) -> Callable[[int], list[dict[str, Any]]]:
     """The generator of the paradise suite with GS radio rule ``rule``."""
 
@@ -65,6 +71,7 @@ SUITES: dict[str, Callable[[int], list[dict[str, Any]]]] = {
     "small-multi": _small_multi,
     "medium": _medium,
     **{name: _paradise(rule) for name, rule in PARADISE_RULES.items()},
+    "paradise-multi": _paradise_multi,
 }
 
 

@@ -111,7 +111,8 @@ def test_read_suite_names_a_missing_instance_file(tmp_path, documents):
 def test_generate_suite_rejects_an_unknown_name():
     """An unknown suite is an InputError listing the known ones."""
     known = (
-        "small, small-multi, medium, paradise, paradise-enough, paradise-enough1, paradise-enough2"
+        "small, small-multi, medium, paradise, paradise-enough, paradise-enough1,"
+        " paradise-enough2, paradise-multi"
     )
     with pytest.raises(InputError, match=rf"unknown suite 'nope' \(known: {known}\)"):
         generate_suite("nope")
@@ -123,6 +124,7 @@ def test_generate_suite_rejects_an_unknown_name():
         "paradise-enough",
         "paradise-enough1",
         "paradise-enough2",
+        "paradise-multi",
     }
 
 
