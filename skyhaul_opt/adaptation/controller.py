@@ -8,7 +8,9 @@ the verifier gives at least ``repair_lambda``; otherwise it rebuilds the affecte
 own chains, every other UAV staying put (:mod:`.chain_repair`, beyond the paper; adopted at
 ``repair_lambda`` too), and otherwise re-plans in full with the chosen method. Every move is
 planned as a migration (M2BM with altitude layers, safety-checked). The repairs themselves
-are in :mod:`.repairs` and :mod:`.chain_repair`; this module decides.
+are in :mod:`.repairs` and :mod:`.chain_repair`; this module decides. On a multi-GS instance
+both repairs have one GS and are skipped: every trigger goes to a full re-plan (a GS site
+going down is an immediate trigger, like a lost relay).
 
 :func:`decide` takes the loop's state and one observation and returns a :class:`Decision`
 with the next state; it reads no clock and writes nothing, so the replay drives it on the
@@ -225,6 +227,8 @@ def _chain_repair(trigger, state, observation, params, sessions) -> Decision | N
     """A chain repair reaching ``repair_lambda``, as a decision (``None``: there is none)."""
     if not params.chain_repair or METHODS[params.method].measures_lambda:
         return None  # MinDrone (or a fixed budget) places no relay of its own choosing
+    if observation.instance.multi_gs:
+        return None  # the chain repair rebuilds chains to the one GS at the origin
     if not intact(observation) or crowding(observation.instance) is not None:
         return None
     repaired = chain_repair(

@@ -2,11 +2,12 @@
 
 A scenario is a base instance (GS, radios, profile, altitudes, flight limits, the applications
 where they start) and a timeline: each application's track, demand changes, re-tasking events,
-relay failures and battery facts, plus the controller's parameters. The file format and its
+relay failures, GS outages (a multi-GS instance's site becoming unavailable) and battery
+facts, plus the controller's parameters. The file format and its
 reader are :mod:`skyhaul_opt.adaptation.scenario_file` and :mod:`skyhaul_opt.adaptation.read`.
 
 Times are seconds from the scenario's start; positions are metres in the instance's local
-frame (GS at the origin).
+frame (the single GS, or the origin of the sites' frame, at the origin).
 """
 
 from __future__ import annotations
@@ -92,6 +93,18 @@ class RelayFailure:
 
 
 @dataclass(frozen=True)
+class GsOutage:
+    """From ``t_s`` on, the GS site ``gs`` is unavailable: its uplink is down for good.
+
+    Its GS UAV (if one is aloft) still stands there and its radios still work, but nothing it
+    carries reaches the ground network, and no re-plan may use the site again.
+    """
+
+    t_s: float
+    gs: str
+
+
+@dataclass(frozen=True)
 class Battery:
     """Battery facts, in minutes of hover (the unit the capacity is given in).
 
@@ -124,10 +137,15 @@ class Scenario:
     demands: tuple[DemandChange, ...] = ()
     retasks: tuple[Retask, ...] = ()
     failures: tuple[RelayFailure, ...] = ()
+    gs_outages: tuple[GsOutage, ...] = ()
     battery: Battery | None = None
     controller: ControllerParams = field(default_factory=ControllerParams)
     description: str = ""
     source: str = field(default="<memory>", compare=False)
+
+    def sites_down(self, t_s: float) -> frozenset[str]:
+        """The GS sites unavailable at ``t_s``."""
+        return frozenset(o.gs for o in self.gs_outages if o.t_s <= t_s)
 
     def demand(self, app: str, t_s: float) -> float:
         """Application ``app``'s demand at ``t_s``, Mbps."""

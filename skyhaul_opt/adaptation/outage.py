@@ -45,10 +45,10 @@ def migration_outage(old: Configuration, new: Configuration, plan: MigrationPlan
 
 def yaw_outage(old: Configuration, new: Configuration) -> set[str]:
     """Sessions that carry nothing while a yaw-only change re-associates their links."""
-    poses = {p.id: p.yaw for p in (old.ground_station, *old.relays, *old.applications)}
+    poses = {p.id: p.yaw for p in (*old.ground_stations, *old.relays, *old.applications)}
     turned = {
         p.id
-        for p in (new.ground_station, *new.relays, *new.applications)
+        for p in (*new.ground_stations, *new.relays, *new.applications)
         if p.id in poses and _turned(poses[p.id], p.yaw)
     }
     return _sessions_through(old, turned) | _sessions_through(new, turned)

@@ -47,8 +47,18 @@ class ControllerParams(Params):
     )
     method: str = parameter(
         "two-step",
-        help="the method of a full re-plan",
-        choices=("two-step", "air-part", "maxcap", "lns", "steiner-mst", "milp", "min-drone"),
+        help="the method of a full re-plan (on a multi-GS instance: two-step, milp or"
+        " two-step-assign)",
+        choices=(
+            "two-step",
+            "air-part",
+            "maxcap",
+            "lns",
+            "steiner-mst",
+            "milp",
+            "min-drone",
+            "two-step-assign",
+        ),
     )
     reassociation_s: float = parameter(
         3.0,

@@ -20,6 +20,7 @@ from typing import Any, Protocol
 from skyhaul_opt.adaptation.model import (
     Battery,
     DemandChange,
+    GsOutage,
     RelayFailure,
     Retask,
     Scenario,
@@ -33,7 +34,6 @@ from skyhaul_opt.fileio import read_source
 from skyhaul_opt.instance.build import instance_from_document, read_instance
 from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.instance.naming import relay_prefix
-from skyhaul_opt.instance.single_gs import require_single_gs
 from skyhaul_opt.validation import show_number, show_text, validate
 
 START_TOLERANCE_M = 1e-6
@@ -125,7 +125,6 @@ def scenario_from_document(
     """
     spec = validate(ScenarioFile, document, source)
     instance = _instance(spec.instance, source, Path(base_dir))
-    require_single_gs(instance, "the adaptation loop")
     duration = spec.duration_s
     tracks = {
         app: _track(app, waypoints, instance, duration, source)
@@ -135,6 +134,7 @@ def scenario_from_document(
         ("demands", spec.demands),
         ("retasks", spec.retasks),
         ("failures", spec.failures),
+        ("gs_outages", spec.gs_outages),
     ):
         _check_times(events, name, duration, source)
     for i, demand in enumerate(spec.demands):
@@ -142,6 +142,7 @@ def scenario_from_document(
     for i, retask in enumerate(spec.retasks):
         _check_retask(retask.app, retask.t_s, tracks, instance, source, f"retasks[{i}].app")
     _check_relay_ids([f.uav for f in spec.failures], instance, source)
+    _check_outages([o.gs for o in spec.gs_outages], instance, source)
     battery = None
     if spec.battery is not None:
         b = spec.battery
@@ -154,6 +155,7 @@ def scenario_from_document(
         demands=tuple(DemandChange(d.t_s, d.app, d.demand_mbps) for d in spec.demands),
         retasks=tuple(Retask(r.t_s, r.app) for r in spec.retasks),
         failures=tuple(RelayFailure(f.t_s, f.uav) for f in spec.failures),
+        gs_outages=tuple(GsOutage(o.t_s, o.gs) for o in spec.gs_outages),
         battery=battery,
         controller=_controller(spec.controller, source),
         description=spec.description,
@@ -220,23 +222,37 @@ def _track(
                 )
                 raise InputError(source, where, problem)
             x, y = start.x, start.y  # exactly the instance's, so hovering compares equal
-        radius = math.hypot(x, y)
-        if radius < safety:
-            problem = (
-                f"{radius:.2f} m from the ground station, closer than the safety distance"
-                f" {safety:g} m"
-            )
-            raise InputError(source, where, problem)
+        for site in instance.sites:
+            radius = math.hypot(x - site.x, y - site.y)
+            if radius < safety:
+                problem = (
+                    f"{radius:.2f} m from {_gs_name(instance, site.id)}, closer than the safety"
+                    f" distance {safety:g} m"
+                )
+                raise InputError(source, where, problem)
         if waypoints:
-            _check_leg(waypoints[-1], Waypoint(t, x, y), i, limit, safety, source, where)
+            leg = (waypoints[-1], Waypoint(t, x, y))
+            _check_leg(*leg, i, limit, safety, instance, source, where)
         waypoints.append(Waypoint(t, x, y))
     return Track(tuple(waypoints))
 
 
+def _gs_name(instance: Instance, site: str) -> str:
+    """How a message names a GS site: "the ground station" when there is one."""
+    return f"ground station {site}" if instance.multi_gs else "the ground station"
+
+
 def _check_leg(
-    a: Waypoint, b: Waypoint, i: int, limit: float, safety: float, source: str, where: str
+    a: Waypoint,
+    b: Waypoint,
+    i: int,
+    limit: float,
+    safety: float,
+    instance: Instance,
+    source: str,
+    where: str,
 ) -> None:
-    """The leg from ``a`` to waypoint ``i`` (``b``): within the flight limit, clear of the GS."""
+    """The leg from ``a`` to waypoint ``i`` (``b``): within the flight limit, clear of the GSs."""
     length = math.hypot(b.x - a.x, b.y - a.y)
     speed = length / (b.t_s - a.t_s)
     if speed > limit * (1 + SPEED_SLACK):
@@ -245,14 +261,17 @@ def _check_leg(
             f" instance's horizontal speed {limit:g} m/s"
         )
         raise InputError(source, where, problem)
-    if length > 0:
-        # nearest point of the segment to the GS at the origin
-        share = min(1.0, max(0.0, -(a.x * (b.x - a.x) + a.y * (b.y - a.y)) / length**2))
-        gap = math.hypot(a.x + share * (b.x - a.x), a.y + share * (b.y - a.y))
+    if length == 0:
+        return
+    for site in instance.sites:
+        # nearest point of the segment to the site
+        ax, ay = a.x - site.x, a.y - site.y
+        share = min(1.0, max(0.0, -(ax * (b.x - a.x) + ay * (b.y - a.y)) / length**2))
+        gap = math.hypot(ax + share * (b.x - a.x), ay + share * (b.y - a.y))
         if gap < safety:
             problem = (
-                f"the leg from waypoint {i - 1} passes {gap:.2f} m from the ground station,"
-                f" closer than the safety distance {safety:g} m"
+                f"the leg from waypoint {i - 1} passes {gap:.2f} m from"
+                f" {_gs_name(instance, site.id)}, closer than the safety distance {safety:g} m"
             )
             raise InputError(source, where, problem)
 
@@ -309,6 +328,24 @@ def _check_relay_ids(uavs: Sequence[str], instance: Instance, source: str) -> No
         if not relay.fullmatch(uav):
             problem = f'must be a relay id ({prefix}1, {prefix}2, ...), got "{show_text(uav)}"'
             raise InputError(source, f"failures[{i}].uav", problem)
+
+
+def _check_outages(sites: Sequence[str], instance: Instance, source: str) -> None:
+    """Each outage names a site of a multi-GS instance, once; at least one site stays up."""
+    if sites and not instance.multi_gs:
+        problem = "needs an instance with ground_stations (the one GS cannot go down)"
+        raise InputError(source, "gs_outages", problem)
+    ids = [s.id for s in instance.sites]
+    for i, site in enumerate(sites):
+        where = f"gs_outages[{i}].gs"
+        if site not in instance.site_index:
+            problem = f'unknown GS site "{show_text(site)}" (the instance has {_known(ids)})'
+            raise InputError(source, where, problem)
+        if site in sites[:i]:
+            raise InputError(source, where, f'"{site}" is already down from an earlier outage')
+    if len(set(sites)) == len(ids):
+        problem = f"every GS site ({_known(ids)}) would be down: leave at least one"
+        raise InputError(source, "gs_outages", problem)
 
 
 def _controller(keywords: Mapping[str, Any], source: str) -> ControllerParams:

@@ -13,11 +13,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 from skyhaul_opt.adaptation.params import ControllerParams
-from skyhaul_opt.adaptation.world import crowding
+from skyhaul_opt.adaptation.world import crowding, planning_instance
 from skyhaul_opt.configuration.model import Configuration
 from skyhaul_opt.errors import InputError, SkyhaulError
 from skyhaul_opt.heuristics.orient_all import orient_configuration
-from skyhaul_opt.instance.model import GS_ID, Instance
+from skyhaul_opt.instance.model import Instance
 from skyhaul_opt.methods import METHODS
 from skyhaul_opt.migration.plan import MigrationPlan, UnsafePlanError, plan_migration
 from skyhaul_opt.solving import solve
@@ -64,7 +64,8 @@ def _carriers(configuration: Configuration, sessions: list[str]) -> set[str]:
 def intact(observation: Observation) -> bool:
     """Whether every UAV on the routes is there (not after a lost relay)."""
     configuration, instance = observation.configuration, observation.instance
-    present = {GS_ID, *(r.id for r in configuration.relays), *instance.application_index}
+    stations = (g.id for g in configuration.ground_stations)
+    present = {*stations, *(r.id for r in configuration.relays), *instance.application_index}
     return _carriers(configuration, list(configuration.routes)) <= present
 
 
@@ -77,10 +78,11 @@ def yaw_repair(
     -------
     tuple or None
         The repaired configuration and its report, or ``None`` when the routes need a UAV that
-        is gone (a lost relay: only a re-plan helps).
+        is gone (a lost relay: only a re-plan helps), or on a multi-GS instance (Solve_Orient
+        over a whole configuration, :mod:`skyhaul_opt.heuristics.orient_all`, has one GS).
     """
     configuration, instance = observation.configuration, observation.instance
-    if not intact(observation):
+    if instance.multi_gs or not intact(observation):
         return None
     oriented = orient_configuration(instance, list(configuration.relays), configuration.routes)
     carriers = _carriers(configuration, sessions)
@@ -115,8 +117,9 @@ def full_replan(
     Returns
     -------
     tuple or str
-        The configuration (verified by :func:`skyhaul_opt.solve`, and checked again at the
-        instance of the moment for its placements), its report and the safety-checked
+        The configuration (solved on the instance of the moment without the GS sites that are
+        down, verified by :func:`skyhaul_opt.solve`, and checked again at the instance of the
+        moment for its placements), its report and the safety-checked
         migration plan; otherwise one line saying why there is none: the method found no
         configuration, or refused the instance of the moment, or no safe migration starts
         from where the UAVs are (e.g. an application has flown within the safety distance of
@@ -126,7 +129,9 @@ def full_replan(
     if crowded is not None:
         return f"no configuration is placeable while {crowded}"
     try:
-        result = solve(observation.instance, params.method, replan_target(params.method, params))
+        # a GS site that is down stays in the instance of the moment, not in what is solved
+        planned = planning_instance(observation.instance)
+        result = solve(planned, params.method, replan_target(params.method, params))
     except SkyhaulError as error:
         return f"{params.method} refused the instance now: {error}"
     if result.configuration is None:

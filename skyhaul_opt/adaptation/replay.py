@@ -1,10 +1,10 @@
 """The replay: a discrete-event simulation of the adaptation loop on a scenario's clock.
 
 The clock visits every monitoring tick (``period_s`` apart), every scenario event (demand
-change, re-tasking, relay failure) and the end of every migration and re-association. At each
-time the applications are where their tracks put them; the active configuration is evaluated
-by the verifier; sessions inside an outage (:mod:`.outage`) carry nothing; the controller
-(:func:`.controller.decide`) acts when no migration is under way.
+change, re-tasking, relay failure, GS outage) and the end of every migration and
+re-association. At each time the applications are where their tracks put them; the active
+configuration is evaluated by the verifier; sessions inside an outage (:mod:`.outage`) carry
+nothing; the controller (:func:`.controller.decide`) acts when no migration is under way.
 
 At the start the method's configuration for the instance is in place (the paper's experiments
 begin with the backhaul deployed). Every configuration the replay adopts has passed the
@@ -28,9 +28,16 @@ from skyhaul_opt.adaptation.controller import (
 )
 from skyhaul_opt.adaptation.model import Battery, Scenario
 from skyhaul_opt.adaptation.outage import migration_outage, yaw_outage
-from skyhaul_opt.adaptation.world import instance_at, with_applications_at, without_relay
+from skyhaul_opt.adaptation.world import (
+    instance_at,
+    planning_instance,
+    with_applications_at,
+    without_relay,
+)
 from skyhaul_opt.configuration.model import Configuration, Solution
 from skyhaul_opt.errors import NoSolutionError
+from skyhaul_opt.instance.single_gs import require_single_gs
+from skyhaul_opt.methods import METHODS
 from skyhaul_opt.migration.plan import MigrationPlan
 from skyhaul_opt.solving import solve
 from skyhaul_opt.verifier import VerificationReport, verify
@@ -109,7 +116,7 @@ class _Change:
 
 
 def _initial(scenario: Scenario, method: str) -> Solution:
-    instance = instance_at(scenario, 0.0)
+    instance = planning_instance(instance_at(scenario, 0.0))
     result = solve(instance, method, replan_target(method, scenario.controller))
     if result.solution is None:
         raise NoSolutionError(f"{scenario.source}: {method} finds no configuration at t = 0 s")
@@ -121,7 +128,7 @@ def _times(scenario: Scenario) -> list[float]:
     ticks = int(scenario.duration_s // period)
     times = {k * period for k in range(ticks + 1)} | {scenario.duration_s}
     times |= {e.t_s for e in scenario.demands} | {e.t_s for e in scenario.retasks}
-    times |= {e.t_s for e in scenario.failures}
+    times |= {e.t_s for e in scenario.failures} | {e.t_s for e in scenario.gs_outages}
     return sorted(times)
 
 
@@ -147,7 +154,11 @@ def replay(scenario: Scenario, method: str, progress: Progress | None = None) ->
     ------
     NoSolutionError
         When the method finds no configuration at the start.
+    InputError
+        On a multi-GS scenario, for a method that plans for one GS.
     """
+    if not METHODS[method].multi_gs:
+        require_single_gs(scenario.instance, f'method "{method}"')
     params = dataclasses.replace(scenario.controller, method=method)
     run = Replay(scenario.name, method)
     run.solutions.append(_initial(scenario, method))
@@ -186,6 +197,11 @@ def replay(scenario: Scenario, method: str, progress: Progress | None = None) ->
                 state, immediate=(*state.immediate, f"{uav} {why}"), retry_at=None
             )
             notes.append(f"{uav} {why}")
+        for outage in (o for o in scenario.gs_outages if o.t_s == t):
+            state = dataclasses.replace(
+                state, immediate=(*state.immediate, f"{outage.gs} down"), retry_at=None
+            )
+            notes.append(f"{outage.gs} down")
         for retask in (r for r in scenario.retasks if r.t_s == t):
             state = dataclasses.replace(
                 state, immediate=(*state.immediate, f"{retask.app} re-tasked"), retry_at=None

@@ -147,6 +147,14 @@ class FailureSpec(pydantic.BaseModel):
     uav: Id
 
 
+class GsOutageSpec(pydantic.BaseModel):
+    """From ``t_s`` on, the GS site ``gs`` (an id of the instance's ``ground_stations``) is down."""
+
+    model_config = _STRICT
+    t_s: Time
+    gs: Id
+
+
 class BatterySpec(pydantic.BaseModel):
     """Battery facts, in minutes of hover."""
 
@@ -228,6 +236,13 @@ class ScenarioFile(pydantic.BaseModel):
     demands: list[DemandSpec] = pydantic.Field(default_factory=list, description="in time order")
     retasks: list[RetaskSpec] = pydantic.Field(default_factory=list, description="in time order")
     failures: list[FailureSpec] = pydantic.Field(default_factory=list, description="in time order")
+    gs_outages: list[GsOutageSpec] = pydantic.Field(
+        default_factory=list,
+        description=(
+            "in time order: GS sites of a multi-GS instance that become unavailable (their"
+            " uplink is down for good); at least one site stays available"
+        ),
+    )
     battery: BatterySpec | None = None
     controller: Controller = pydantic.Field(default_factory=dict)
 

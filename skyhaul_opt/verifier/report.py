@@ -55,7 +55,9 @@ class UplinkReport:
     """One GS's connection to the ground network, when its capacity is finite.
 
     ``carried`` is the traffic (Mbps) of every path ending (or, downstream, starting) at the
-    GS at full demand; ``utilization`` is ``carried / capacity``.
+    GS at full demand; ``utilization`` is ``carried / capacity``. A capacity of 0 (an uplink
+    that is down, as in the adaptation loop's GS outages; instance files cannot say so) makes
+    the utilization infinite when the GS carries anything, and its sessions carry nothing.
     """
 
     ground_station: str

@@ -127,8 +127,9 @@ def verify(
     for uplink in uplinks:
         if uplink.overloaded:
             at = f" at target {target:g}" if target != 1 else ""
+            state = "down" if uplink.capacity <= 0 else "overloaded"
             reasons.append(
-                f"ground station {uplink.ground_station}'s uplink is overloaded:"
+                f"ground station {uplink.ground_station}'s uplink is {state}:"
                 f" {uplink.carried:.1f} Mbps on {uplink.capacity:g} Mbps{at}"
             )
     utilizations = [r.utilization for r in radios] + [u.utilization for u in uplinks]
@@ -187,14 +188,26 @@ def _uplinks(instance, configuration, broken, target, tolerances) -> list[Uplink
     for gs, capacity in finite.items():
         if gs not in {n.id for n in configuration.ground_stations}:
             continue
-        utilization = carried[gs] / capacity
+        if capacity > 0:
+            utilization = carried[gs] / capacity
+        else:  # a GS whose uplink is down (the adaptation loop's GS outage) carries nothing
+            utilization = math.inf if carried[gs] > 0 else 0.0
         overloaded = utilization * target > 1 + tolerances.utilization_abs
         reports.append(UplinkReport(gs, carried[gs], capacity, utilization, overloaded))
     return reports
 
 
 def _sessions(instance, configuration, links, radios, broken, fairness, tolerances, uplinks):
-    valid = [s for s in instance.sessions if s.id not in broken]
+    down = {u.ground_station for u in uplinks if u.capacity <= 0}
+    # a session with a share through a GS whose uplink is down carries nothing (its shares
+    # are fixed fractions); the others share the network by progressive filling
+    valid = [
+        s
+        for s in instance.sessions
+        if s.id not in broken
+        and not any(_gs_end(s, share.path) in down for share in configuration.routes[s.id])
+    ]
+    uplinks = [u for u in uplinks if u.capacity > 0]
     levels = {}
     if fairness and valid:
         link_index = {frozenset((link.u, link.v)): i for i, link in enumerate(links)}
