@@ -1,6 +1,7 @@
 """Benchmark: the paper's equal split over several GSs against one GS per application.
 
-On every instance of the committed ``small-multi`` suite, in one run: ``two-step`` with the
+On every instance of the committed ``small-multi`` suite and on the first topology of every
+zone of ``paradise-multi`` with 5 applications (14 instances), in one run: ``two-step`` with the
 paper's rule (add the candidate GS of highest marginal utility until the demands are met),
 ``two-step`` with ``gs_stop="utility"`` (add while the utility rises, so that every set of GSs
 is tried with the equal split), and ``two-step-assign`` (each application to one GS). Every
@@ -28,7 +29,18 @@ import skyhaul_opt as sk
 from skyhaul_opt.safe_output import atomic_write_text
 
 ROOT = Path(__file__).resolve().parents[1]
-SUITE = ROOT / "instances" / "small-multi"
+SUITES = {  # report section -> (folder, file pattern, how it was generated)
+    "small-multi": (
+        ROOT / "instances" / "small-multi",
+        "small-multi-*.json",
+        "skyhaul generate small-multi --out instances/small-multi --seed 1",
+    ),
+    "paradise-multi, 5 applications, topology 1 of each zone": (
+        ROOT / "instances" / "paradise-multi",
+        "paradise-multi-z*-t01-a05.json",
+        "skyhaul generate paradise-multi --out instances/paradise-multi --seed 1",
+    ),
+}
 OUT = ROOT / "benchmarks" / "results" / "small-multi"
 RUNS = {  # label -> (method, parameters)
     "two-step (paper's rule)": ("two-step", {}),
@@ -51,9 +63,9 @@ def failure_kind(reason: str) -> str:
     return reason
 
 
-def main() -> int:
-    """Run the three methods on every instance; print and write the report."""
-    files = sorted(SUITE.glob("*.json"))
+def suite_section(title: str, folder: Path, pattern: str, command: str) -> list[str]:
+    """Run the three methods on every instance of one suite; the report's section."""
+    files = sorted(folder.glob(pattern))
     rows = []
     tried_splits = verified_splits = 0
     kinds: Counter[str] = Counter()
@@ -78,23 +90,17 @@ def main() -> int:
                             if not trial["met"]:
                                 kinds[failure_kind(trial.get("failure", ""))] += 1
         rows.append(row)
+        print(f"{path.stem}: " + "; ".join(row[label] for label in RUNS), file=sys.stderr)
     labels = list(RUNS)
-    paper, utility, assign = (
-        [row[f"{label} relays"] for row in rows] for label in labels
-    )
+    paper, utility, assign = ([row[f"{label} relays"] for row in rows] for label in labels)
     more = sum(p > a for p, a in zip(paper, assign, strict=True))
     lines = [
-        "# The paper's equal split over several GSs, on `small-multi`",
+        f"## {title}",
         "",
-        "- command: `python benchmarks/equal_split.py`",
-        f"- {provenance()}",
-        f"- suite: {len(files)} instances of `instances/small-multi` (`skyhaul generate"
-        " small-multi --out instances/small-multi --seed 1`), lambda = 1, every configuration"
-        " verified",
-        "- all three runs in this one run, one after the other per instance",
+        f"{len(files)} instances (`{pattern}` of `{folder.relative_to(ROOT).as_posix()}`,"
+        f" `{command}`), lambda = 1, every configuration verified.",
         "",
-        "| method | total relays | median relays | instances using more than one GS |"
-        " median s |",
+        "| method | total relays | median relays | instances using more than one GS | median s |",
         "|---|---|---|---|---|",
     ]
     for label, relays in zip(labels, (paper, utility, assign), strict=True):
@@ -106,13 +112,31 @@ def main() -> int:
     lines += [
         "",
         f"The paper's rule needs more relays than two-step-assign on {more} of {len(rows)}"
-        f" instances ({sum(paper)} against {sum(assign)} in total, "
-        f"{sum(paper) / max(sum(assign), 1):.1f}x). With `gs_stop=utility` the equal split was"
-        f" tried on {tried_splits} sets of two or more GSs and verified on {verified_splits}.",
+        f" instances ({sum(paper)} against {sum(assign)} in total). With `gs_stop=utility` the"
+        f" equal split was tried on {tried_splits} sets of two or more GSs and verified on"
+        f" {verified_splits}.",
         "",
         "Why the equal splits failed (the verifier's first reason, grouped):",
         "",
         *(f"- {kind}: {count}" for kind, count in kinds.most_common()),
+        "",
+        "| instance | " + " | ".join(labels) + " |",
+        "|---|" + "---|" * len(labels),
+        *("| " + " | ".join([row["instance"], *(row[x] for x in labels)]) + " |" for row in rows),
+        "",
+    ]
+    return lines
+
+
+def main() -> int:
+    """Run every suite; print and write the report."""
+    lines = [
+        "# The paper's equal split over several GSs",
+        "",
+        "- command: `python benchmarks/equal_split.py`",
+        f"- {provenance()}",
+        "- methods: " + ", ".join(f"`{label}`" for label in RUNS) + "; each instance's three"
+        " runs one after the other in this one run",
         "",
         "An application UAV has one radio; an equal split sends a share of each of its"
         " sessions toward every GS in use, and the radial step starts each share's chain on"
@@ -120,11 +144,9 @@ def main() -> int:
         " cannot share that radio's beam. The joint contraction could merge them into one"
         " shared first relay, but it starts only from a verified configuration.",
         "",
-        "| instance | " + " | ".join(labels) + " |",
-        "|---|" + "---|" * len(labels),
-        *("| " + " | ".join([row["instance"], *(row[x] for x in labels)]) + " |" for row in rows),
-        "",
     ]
+    for title, (folder, pattern, command) in SUITES.items():
+        lines += suite_section(title, folder, pattern, command)
     text = "\n".join(lines)
     print(text)
     OUT.mkdir(parents=True, exist_ok=True)

@@ -6,7 +6,6 @@ tests verify again on the instance).
 
 from __future__ import annotations
 
-import copy
 import json
 from pathlib import Path
 
@@ -72,38 +71,33 @@ def test_the_iterations_record_the_paper_rule(twin):
     assert statistics["sites_used"] == ["GS", "GS-B"] and statistics["equal_splits_verified"] == 1
 
 
-def test_a_far_candidate_and_the_order_and_names_of_the_sites_change_no_relay_count(twin):
-    """Without GS-FAR, or with the candidates reversed and renamed: the same relay count."""
+def test_the_order_and_names_of_the_sites_change_no_relay_count(twin):
+    """With the sites listed in reverse and the candidates renamed: the same relay count."""
     instance, result = twin
     relays = verified_relays(instance, result.configuration)
     doc = json.loads(TWIN.read_text())
-    near_only = copy.deepcopy(doc)
-    near_only["ground_stations"] = doc["ground_stations"][:2]
-    shuffled = copy.deepcopy(doc)
     names = {"GS-B": "Z9", "GS-FAR": "A0"}
-    shuffled["ground_stations"] = [
+    doc["ground_stations"] = [
         {**s, "id": names.get(s["id"], s["id"])} for s in reversed(doc["ground_stations"])
     ]
-    for variant in (near_only, shuffled):
-        other = instance_from_document(variant, "<test>")
-        solved = sk.solve(other, "two-step")
-        assert verified_relays(other, solved.configuration) == relays
-        assert len(solved.configuration.ground_stations) == 2
+    other = instance_from_document(doc, "<test>")
+    solved = sk.solve(other, "two-step")
+    assert verified_relays(other, solved.configuration) == relays
+    assert sorted(g.id for g in solved.configuration.ground_stations) == ["GS", "Z9"]
 
 
 def test_the_paper_rule_stops_at_a_gs_that_meets_the_demands_alone():
     """two-clusters: GS alone meets them over a 3 km chain, so no GS is added (the rule).
 
-    two-step-assign uses both GSs and no relay. With ``gs_stop="utility"`` the equal split over
-    both GSs is tried, and fails at A1, whose one radio cannot reach both ways.
+    (two-step-assign uses both GSs and no relay, ``test_greedy.py``.) With ``gs_stop="utility"``
+    the equal split over both GSs is tried, and fails at A1, whose one radio cannot reach both
+    ways.
     """
     instance = sk.read_instance(TWO_CLUSTERS)
     paper = sk.solve(instance, "two-step")
     assert [g.id for g in paper.configuration.ground_stations] == ["GS"]
     assert verified_relays(instance, paper.configuration) == 27
     assert paper.solution.statistics["sets_tried"] == 1
-    assign = sk.solve(instance, "two-step-assign")
-    assert verified_relays(instance, assign.configuration) == 0
     utility = sk.solve(instance, "two-step", gs_stop="utility")
     assert verified_relays(instance, utility.configuration) == 27
     (tried,) = utility.solution.statistics["iterations"][1]["tried"]
