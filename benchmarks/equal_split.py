@@ -70,6 +70,7 @@ def suite_section(title: str, folder: Path, pattern: str, command: str) -> list[
     tried_splits = verified_splits = 0
     kinds: Counter[str] = Counter()
     seconds: dict[str, list[float]] = {label: [] for label in RUNS}
+    missed: Counter[str] = Counter()
     for path in files:
         instance = sk.read_instance(path)
         row = {"instance": path.stem}
@@ -77,9 +78,13 @@ def suite_section(title: str, folder: Path, pattern: str, command: str) -> list[
             begin = time.perf_counter()
             result = sk.solve(instance, method, **parameters)
             seconds[label].append(time.perf_counter() - begin)
-            assert result.feasible, (path, label, result.status)  # sk.solve verified it
+            # sk.solve verified it (below the target: at the lambda it reaches)
+            assert result.configuration is not None, (path, label, result.status)
             gss = [g.id for g in result.configuration.ground_stations]
             row[label] = f"{result.configuration.relay_count} ({', '.join(gss)})"
+            if not result.feasible:
+                row[label] += f", lambda {result.report.lam:.2f}: target not met"
+                missed[label] += 1
             row[f"{label} relays"] = result.configuration.relay_count
             if parameters.get("gs_stop") == "utility":
                 for iteration in result.solution.statistics["iterations"]:
@@ -100,19 +105,21 @@ def suite_section(title: str, folder: Path, pattern: str, command: str) -> list[
         f"{len(files)} instances (`{pattern}` of `{folder.relative_to(ROOT).as_posix()}`,"
         f" `{command}`), lambda = 1, every configuration verified.",
         "",
-        "| method | total relays | median relays | instances using more than one GS | median s |",
-        "|---|---|---|---|---|",
+        "| method | total relays | median relays | instances using more than one GS |"
+        " target not met | median s |",
+        "|---|---|---|---|---|---|",
     ]
     for label, relays in zip(labels, (paper, utility, assign), strict=True):
-        several = sum(", " in row[label] for row in rows)
+        several = sum(", " in row[label].split(")")[0] for row in rows)
         lines.append(
             f"| {label} | {sum(relays)} | {statistics.median(relays):g} | {several} |"
-            f" {statistics.median(seconds[label]):.2f} |"
+            f" {missed[label]} | {statistics.median(seconds[label]):.2f} |"
         )
     lines += [
         "",
         f"The paper's rule needs more relays than two-step-assign on {more} of {len(rows)}"
-        f" instances ({sum(paper)} against {sum(assign)} in total). With `gs_stop=utility` the"
+        f" instances ({sum(paper)} against {sum(assign)} in total, configurations short of the"
+        f" target included). With `gs_stop=utility` the"
         f" equal split was tried on {tried_splits} sets of two or more GSs and verified on"
         f" {verified_splits}.",
         "",
