@@ -79,13 +79,18 @@ def suite_section(title: str, folder: Path, pattern: str, command: str) -> list[
             result = sk.solve(instance, method, **parameters)
             seconds[label].append(time.perf_counter() - begin)
             # sk.solve verified it (below the target: at the lambda it reaches)
-            assert result.configuration is not None, (path, label, result.status)
+            row[f"{label} relays"] = None
+            if result.configuration is None:
+                row[label] = "no solution"
+                missed[label] += 1
+                continue
             gss = [g.id for g in result.configuration.ground_stations]
             row[label] = f"{result.configuration.relay_count} ({', '.join(gss)})"
             if not result.feasible:
                 row[label] += f", lambda {result.report.lam:.2f}: target not met"
                 missed[label] += 1
-            row[f"{label} relays"] = result.configuration.relay_count
+            else:
+                row[f"{label} relays"] = result.configuration.relay_count
             if parameters.get("gs_stop") == "utility":
                 for iteration in result.solution.statistics["iterations"]:
                     for trial in iteration["tried"]:
@@ -97,7 +102,9 @@ def suite_section(title: str, folder: Path, pattern: str, command: str) -> list[
         rows.append(row)
         print(f"{path.stem}: " + "; ".join(row[label] for label in RUNS), file=sys.stderr)
     labels = list(RUNS)
-    paper, utility, assign = ([row[f"{label} relays"] for row in rows] for label in labels)
+    # relay counts of the instances every method serves at lambda = 1
+    both = [row for row in rows if all(row[f"{label} relays"] is not None for label in labels)]
+    paper, utility, assign = ([row[f"{label} relays"] for row in both] for label in labels)
     more = sum(p > a for p, a in zip(paper, assign, strict=True))
     lines = [
         f"## {title}",
@@ -105,21 +112,22 @@ def suite_section(title: str, folder: Path, pattern: str, command: str) -> list[
         f"{len(files)} instances (`{pattern}` of `{folder.relative_to(ROOT).as_posix()}`,"
         f" `{command}`), lambda = 1, every configuration verified.",
         "",
-        "| method | total relays | median relays | instances using more than one GS |"
-        " target not met | median s |",
+        f"| method | total relays ({len(both)} instances all serve) | median relays |"
+        " instances using more than one GS | target not met or no solution | median s |",
         "|---|---|---|---|---|---|",
     ]
     for label, relays in zip(labels, (paper, utility, assign), strict=True):
-        several = sum(", " in row[label].split(")")[0] for row in rows)
+        several = sum(", " in row[label].split(")")[0] for row in rows if "(" in row[label])
         lines.append(
-            f"| {label} | {sum(relays)} | {statistics.median(relays):g} | {several} |"
+            f"| {label} | {sum(relays)} | {statistics.median(relays) if relays else '-'} |"
+            f" {several} |"
             f" {missed[label]} | {statistics.median(seconds[label]):.2f} |"
         )
     lines += [
         "",
-        f"The paper's rule needs more relays than two-step-assign on {more} of {len(rows)}"
-        f" instances ({sum(paper)} against {sum(assign)} in total, configurations short of the"
-        f" target included). With `gs_stop=utility` the"
+        f"On the {len(both)} instances that every method serves at lambda = 1, the paper's"
+        f" rule needs more relays than two-step-assign on {more} ({sum(paper)} against"
+        f" {sum(assign)} in total). With `gs_stop=utility` the"
         f" equal split was tried on {tried_splits} sets of two or more GSs and verified on"
         f" {verified_splits}.",
         "",

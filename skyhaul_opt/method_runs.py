@@ -280,8 +280,8 @@ def run_milp(instance: Instance, target_lambda: float, params, limits, hooks) ->
 def milp_seeds(instance: Instance, target_lambda: float, params, hooks: Hooks, solve):
     """The MILP's parameters with MinDrone's and two-step's configurations added as seeds.
 
-    On a multi-GS instance the seed is two-step-assign's (minimum relays only; MinDrone and
-    two-step plan for one GS).
+    On a multi-GS instance the seed is two-step-assign's (minimum relays only; MinDrone plans
+    for one GS, and two-step's equal split is split, which the non-splittable MILP cannot use).
 
     Both run through ``solve`` (:func:`skyhaul_opt.solving.solve`), so that they are checked (a
     one-radio relay instance gets no two-step seed instead of a crash), bounded by the work

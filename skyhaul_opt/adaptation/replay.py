@@ -39,7 +39,7 @@ from skyhaul_opt.errors import NoSolutionError
 from skyhaul_opt.instance.single_gs import require_single_gs
 from skyhaul_opt.methods import METHODS
 from skyhaul_opt.migration.plan import MigrationPlan
-from skyhaul_opt.solving import solve
+from skyhaul_opt.solving import json_safe, solve
 from skyhaul_opt.verifier import VerificationReport, verify
 
 Progress = Callable[[float], None]
@@ -157,7 +157,7 @@ def replay(scenario: Scenario, method: str, progress: Progress | None = None) ->
     InputError
         On a multi-GS scenario, for a method that plans for one GS.
     """
-    if not METHODS[method].multi_gs:
+    if method in METHODS and not METHODS[method].multi_gs:  # solve names an unknown one
         require_single_gs(scenario.instance, f'method "{method}"')
     params = dataclasses.replace(scenario.controller, method=method)
     run = Replay(scenario.name, method)
@@ -326,7 +326,9 @@ def _adopt(run: Replay, decision: Decision, current, instance, t: float, reassoc
     record = {"time_s": t, "action": decision.action, "trigger": decision.trigger}
     repairs = ("yaw repair", "chain repair", "relief")
     label = decision.action if decision.action in repairs else run.method
-    run.solutions.append(Solution(instance.name, new, label, 0.0, record, report.metrics()))
+    # a GS whose uplink is down has an infinite utilization: null in the files
+    metrics = json_safe(report.metrics())
+    run.solutions.append(Solution(instance.name, new, label, 0.0, record, metrics))
     new_id = len(run.solutions) - 1
     plan = decision.plan
     if plan is None:  # a yaw-only repair: nothing moves, the turned links re-associate

@@ -1,8 +1,8 @@
 """The guard for what plans for one GS only (issue 16 is bringing multi-GS planning).
 
 Multi-GS instances are read, written, verified, solved by ``two-step`` (the paper's greedy),
-``two-step-assign`` and ``milp``, migrated and exported; the other methods, the adaptation loop
-and the benchmarks still assume one GS at the origin and refuse them with one line instead of
+``two-step-assign`` and ``milp``, migrated, exported and replayed; the other methods and
+``skyhaul bench sim`` still assume one GS at the origin and refuse them with one line instead of
 planning for the wrong network.
 """
 

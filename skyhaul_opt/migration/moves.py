@@ -264,22 +264,26 @@ def relief_moves(
     instance: Instance,
     configuration: Configuration,
     tired: str,
-    depot: tuple[float, float] = (0.0, 0.0),
+    depot: tuple[float, float] | None = None,
 ) -> MovePlan:
     """A battery relief: a spare flies from the depot to relay ``tired``'s place, which flies home.
 
     Every other vehicle stays. The configuration is the same before and after; only the
-    vehicle that holds relay ``tired``'s place changes (``new-<tired>``).
+    vehicle that holds relay ``tired``'s place changes (``new-<tired>``). The depot is, by
+    default, that of the configuration's GS nearest the tired relay (with one GS: the origin).
 
     Raises
     ------
     KeyError
         When ``configuration`` has no relay ``tired``.
     """
-    stay = plan_moves(instance, configuration, configuration, depot)
     pose = next(r for r in configuration.relays if r.id == tired)
+    stations = [(g.x, g.y) for g in configuration.ground_stations]
+    if depot is None:
+        depot = stations[nearest_depot(stations, (pose.x, pose.y))]
+    stay = plan_moves(instance, configuration, configuration, depot)
     occupied = [
-        (0.0, 0.0),
+        *stations,
         *((n.x, n.y) for n in (*configuration.relays, *configuration.applications)),
     ]
     home, launch = depot_slots(instance, depot, 2, occupied)

@@ -166,8 +166,8 @@ def plot_network(
         colour = _SESSION_COLOURS[index % len(_SESSION_COLOURS)]
         shift = (index - (len(configuration.routes) - 1) / 2) * offset_step
         for share in shares:
-            if gs_colour:
-                colour = gs_colour[_gs_end(share.path, used)]
+            if gs_colour:  # a route that reaches no GS in use (a broken one) is grey
+                colour = gs_colour.get(_gs_end(share.path, used), "grey")
             points = [nodes[n] for n in share.path if n in nodes]
             for a, b in itertools.pairwise(points):
                 dx, dy = b.x - a.x, b.y - a.y

@@ -60,7 +60,7 @@ def uplinks_table(report: VerificationReport) -> str:
             _number(u.carried),
             _number(u.capacity),
             _number(u.utilization, 3),
-            "OVERLOADED" if u.overloaded else "ok",
+            ("DOWN" if u.capacity <= 0 else "OVERLOADED") if u.overloaded else "ok",
         ]
         for u in report.uplinks
     ]

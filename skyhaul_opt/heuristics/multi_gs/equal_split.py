@@ -37,7 +37,7 @@ from skyhaul_opt.heuristics.zigzag import half_turn
 from skyhaul_opt.instance.model import GroundStationSite, Instance
 from skyhaul_opt.instance.naming import relay_namer
 from skyhaul_opt.verifier import verify
-from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits, check_chain_method
+from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimitError, WorkLimits, check_chain_method
 
 # a configuration short of the target is kept, verified just below the lambda it reaches
 LOWER_LAMBDA_MARGIN = 1e-9
@@ -69,6 +69,7 @@ class SplitTrial:
     met: bool = False
     failure: str = ""
     details: dict = field(default_factory=dict)
+    refused: WorkLimitError | None = None  # a site's radial step is beyond the work limits
 
     @property
     def drones(self) -> int | None:
@@ -215,12 +216,25 @@ def deploy_equal_split(
     SplitTrial
         The verified configuration (or why there is none) and its ``lambda`` and drones.
 
-    Raises
-    ------
-    WorkLimitError
-        When a site's radial step would exceed the work limits.
+    A set whose site problem exceeds the work limits is not deployed: the trial says so
+    (``refused``), and the caller decides.
     """
     clock = clock or RunClock()
+    try:
+        return _deploy(instance, sites, settings, clock)
+    except WorkLimitError as error:  # this set only: the greedy tries the others
+        trial = SplitTrial(tuple(s.id for s in sites), refused=error)
+        trial.failure = f"beyond the work limits: {error.problem}"
+        return trial
+
+
+def _deploy(
+    instance: Instance,
+    sites: Sequence[GroundStationSite],
+    settings: SplitSettings,
+    clock: RunClock,
+) -> SplitTrial:
+    """:func:`deploy_equal_split`'s work (a site problem may raise ``WorkLimitError``)."""
     if len(sites) == 1:
         return _one_site(instance, sites[0], settings, clock)
     trial = SplitTrial(tuple(s.id for s in sites))

@@ -82,10 +82,13 @@ def solve_paper_greedy(
     Raises
     ------
     TargetNotMetError
-        When every candidate is in use and the target is still not met, with the verified
-        configuration of highest ``lambda`` found.
+        When no set tried meets the target (every candidate in use, or the time limit
+        reached), with the verified configuration of highest ``lambda`` found.
     NoSolutionError
         When no set tried gives a verified configuration at all.
+    WorkLimitError
+        When every set tried is beyond the work limits (a set that is beyond them while
+        others are not is recorded as failed).
     """
     if stop not in GS_STOPS:
         raise InputError("<argument>", "gs_stop", f"must be one of {', '.join(GS_STOPS)}")
@@ -152,11 +155,20 @@ def solve_paper_greedy(
             f"{instance.source}: two-step: no set of ground stations meets lambda"
             f" {target_lambda:g}{within} (last: {', '.join(current.sites)}: {current.failure})"
         )
+        refused = [t.refused for t in tried if t.refused is not None]
+        if refused and len(refused) == len(tried):
+            raise refused[0]  # nothing could be tried within the work limits
         if not kept:
             raise NoSolutionError(message)
-        best = max(kept, key=lambda t: (t.lam, -t.utility))
+        best = max(kept, key=lambda t: (t.lam, t.utility))
         assert best.configuration is not None  # kept trials have one
-        statistics.update(target_met=False, reached_target=best.lam, sites_used=list(best.sites))
+        statistics.update(
+            target_met=False,
+            reached_target=best.lam,
+            sites_used=list(best.sites),
+            drones=best.drones,
+            utility=best.utility,
+        )
         raise TargetNotMetError(message, SolverOutput(best.configuration, parameters, statistics))
     assert chosen.configuration is not None  # a met trial has one
     return SolverOutput(chosen.configuration, parameters, statistics)

@@ -131,3 +131,22 @@ def test_when_no_set_meets_the_demands_the_highest_lambda_comes_back():
     assert [g.id for g in result.configuration.ground_stations] == ["GS", "GS-B"]
     report = sk.verify(instance, result.configuration, target=0.6666)
     assert report.feasible and report.lam == pytest.approx(2 / 3)
+
+
+def test_a_set_beyond_the_work_limits_is_recorded_and_the_others_still_run():
+    """With at most 10 estimated relays per site problem, GS-FAR's is refused, GS-B's is not.
+
+    The result is the same; the refused set says why. With a limit no set fits, the run is
+    refused as a whole (a WorkLimitError, exit 2 on the command line).
+    """
+    from skyhaul_opt.heuristics.multi_gs.paper_greedy import solve_paper_greedy
+    from skyhaul_opt.workload import WorkLimitError, WorkLimits
+
+    instance = sk.read_instance(TWIN)
+    output = solve_paper_greedy(instance, limits=WorkLimits(max_estimated_relays=10))
+    assert [g.id for g in output.configuration.ground_stations] == ["GS", "GS-B"]
+    by_sites = {tuple(t["sites"]): t for t in output.statistics["iterations"][1]["tried"]}
+    assert by_sites[("GS", "GS-FAR")]["failure"].startswith("beyond the work limits:")
+    assert by_sites[("GS", "GS-B")]["met"]
+    with pytest.raises(WorkLimitError):
+        solve_paper_greedy(instance, limits=WorkLimits(max_estimated_relays=0.5))
