@@ -30,6 +30,7 @@ _MARKERS = {
 }
 _SESSION_COLOURS: tuple[tuple[float, float, float], ...]  # tab10's RGB triples
 _SESSION_COLOURS = mpl.colormaps["tab10"].colors  # type: ignore[attr-defined]  # a ListedColormap
+_GREY = (0.5, 0.5, 0.5)
 
 
 def _nice_length(extent: float) -> float:
@@ -167,7 +168,7 @@ def plot_network(
         shift = (index - (len(configuration.routes) - 1) / 2) * offset_step
         for share in shares:
             if gs_colour:  # a route that reaches no GS in use (a broken one) is grey
-                colour = gs_colour.get(_gs_end(share.path, used), "grey")
+                colour = gs_colour.get(_gs_end(share.path, used), _GREY)
             points = [nodes[n] for n in share.path if n in nodes]
             for a, b in itertools.pairwise(points):
                 dx, dy = b.x - a.x, b.y - a.y
@@ -182,8 +183,8 @@ def plot_network(
         if not gs_colour:
             label = f"route {sid}" + (" (split)" if len(shares) > 1 else "")
             handles.append(Line2D([], [], color=colour, ls="--", label=label))
-    for gs, colour in gs_colour.items():
-        handles.append(Line2D([], [], color=colour, ls="--", label=f"routes via {gs}"))
+    for station, colour in gs_colour.items():
+        handles.append(Line2D([], [], color=colour, ls="--", label=f"routes via {station}"))
 
     # UAV markers and labels
     groups = {

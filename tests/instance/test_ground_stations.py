@@ -43,7 +43,7 @@ def test_every_bundled_single_gs_instance_is_one_fixed_gs_at_the_origin():
     """The single form means one fixed GS "GS" at the origin, with ground_station's radios."""
     checked = 0
     for path in sorted((ROOT / "instances").glob("*/*.json")):
-        multi = ("multi-gs", "small-multi")
+        multi = ("multi-gs", "small-multi", "paradise-multi")
         if path.parent.name in ("radios", "scenarios", *multi) or path.name == "suite.json":
             continue
         instance = read_instance(path)
