@@ -73,3 +73,9 @@ class RunClock:
     def elapsed(self) -> float:
         """Seconds since the run started."""
         return time.perf_counter() - self.start
+
+    def remaining(self) -> float | None:
+        """Seconds left of the time limit (0 once it has passed); ``None`` without one."""
+        if self.time_limit is None:
+            return None
+        return max(self.time_limit - self.elapsed(), 0.0)

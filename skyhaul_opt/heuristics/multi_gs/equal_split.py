@@ -21,21 +21,19 @@ R. K. Sheshadri et al., "SkyHaul", section "Leveraging Multiple Ground Stations"
 from __future__ import annotations
 
 import dataclasses
-import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
+from skyhaul_opt.configuration.model import Configuration, PathShare
 from skyhaul_opt.errors import NoSolutionError, TargetNotMetError
 from skyhaul_opt.heuristics.clock import RunClock
 from skyhaul_opt.heuristics.contraction import angular_step
-from skyhaul_opt.heuristics.multi_gs.site_problem import lift, site_instance
+from skyhaul_opt.heuristics.multi_gs.site_problem import merge_lifted, site_instance
 from skyhaul_opt.heuristics.multi_gs.split_working import SplitWorking
 from skyhaul_opt.heuristics.radial import radial_step
 from skyhaul_opt.heuristics.two_step import solve_two_step
 from skyhaul_opt.heuristics.zigzag import half_turn
 from skyhaul_opt.instance.model import GroundStationSite, Instance
-from skyhaul_opt.instance.naming import relay_namer
 from skyhaul_opt.verifier import verify
 from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimitError, WorkLimits, check_chain_method
 
@@ -103,14 +101,13 @@ def _one_site(
     """Two-step on the site's own instance with every application, lifted back."""
     trial = SplitTrial((site.id,))
     problem = site_instance(instance, site, [a.id for a in instance.applications])
-    left = None if clock.time_limit is None else max(clock.time_limit - clock.elapsed(), 0.0)
     try:
         output = solve_two_step(
             problem,
             settings.target,
             yaw_step_deg=settings.yaw_step_deg,
             refine=settings.refine,
-            time_limit=left,
+            time_limit=clock.remaining(),
             limits=settings.limits,
         )
         met = True
@@ -119,13 +116,9 @@ def _one_site(
     except NoSolutionError as error:
         trial.failure = str(error)
         return trial
-    numbers = itertools.count(1)
-    namer = relay_namer(instance)
-    gs, relays, apps, routes = lift(output.configuration, site, lambda: namer(next(numbers)))
-    _score(instance, trial, Configuration(gs, relays, apps, routes), settings.target)
+    _score(instance, trial, merge_lifted(instance, [(site, output.configuration)]), settings.target)
     trial.details = {"contractions": output.statistics.get("contractions", 0)}
     if not met:  # the site's own radios fall short, whatever its uplink
-        trial.met = False
         trial.failure = f"{site.id}: reached lambda {output.statistics['reached_target']:g}"
     return trial
 
@@ -139,7 +132,7 @@ def _score(
     if report.feasible:
         trial.configuration, trial.relays, trial.met = (
             configuration,
-            len(configuration.relays),
+            configuration.relay_count,
             True,
         )
         return
@@ -161,13 +154,7 @@ def _merged(
 ) -> tuple[Configuration | None, dict, str]:
     """The radial step per site on the split demands, merged: configuration, details, failure."""
     share = 1.0 / len(sites)
-    numbers = itertools.count(1)
-    namer = relay_namer(instance)
-    stations: list[NodePose] = []
-    relays: list[NodePose] = []
-    apps: dict[str, NodePose] = {}
-    paths: dict[str, list[PathShare]] = {s.id: [] for s in instance.sessions}
-    radial_relays = {}
+    parts = []
     turn = half_turn(instance.relay_radios)
     for site in sites:
         problem = split_instance(instance, site, share)
@@ -177,16 +164,14 @@ def _merged(
         radial = radial_step(problem, settings.target, settings.yaw_step_deg, clock)
         if radial is None:
             return None, {}, f"{site.id}: no GS yaw gives chains for 1/{len(sites)} of the demands"
-        gs, lifted, placed, routes = lift(radial.configuration, site, lambda: namer(next(numbers)))
-        radial_relays[site.id] = len(lifted)
-        stations.append(gs)
-        relays += lifted
-        apps.update({a.id: a for a in placed})
-        for sid, (only,) in routes.items():
-            paths[sid].append(PathShare(only.path, share))
-    ordered = tuple(apps[a.id] for a in instance.applications)
-    routes = {sid: tuple(shares) for sid, shares in paths.items()}
-    merged = Configuration(stations[0], tuple(relays), ordered, routes, tuple(stations[1:]))
+        parts.append((site, radial.configuration))
+    lifted = merge_lifted(instance, parts)  # one path per site and session, fraction 1 each
+    routes = {
+        sid: tuple(PathShare(p.path, share) for p in shares)
+        for sid, shares in lifted.routes.items()
+    }
+    merged = dataclasses.replace(lifted, routes=routes)
+    radial_relays = {site.id: c.relay_count for site, c in parts}
     working = SplitWorking(instance, merged)
     working.aim_applications()
     return working.configuration(), {"radial_relays": radial_relays}, ""

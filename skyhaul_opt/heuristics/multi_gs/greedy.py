@@ -18,18 +18,16 @@ application goes to one GS instead, see docs/multi-gs.md).
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
-from skyhaul_opt.configuration.model import Configuration, NodePose, SolverOutput
+from skyhaul_opt.configuration.model import Configuration, SolverOutput
 from skyhaul_opt.errors import NoSolutionError, TargetNotMetError
 from skyhaul_opt.heuristics.clock import STOPPED, RunClock
 from skyhaul_opt.heuristics.multi_gs.assignment import assign_applications
-from skyhaul_opt.heuristics.multi_gs.site_problem import lift, site_instance
+from skyhaul_opt.heuristics.multi_gs.site_problem import merge_lifted, site_instance
 from skyhaul_opt.heuristics.two_step import solve_two_step
 from skyhaul_opt.instance.model import GroundStationSite, Instance
-from skyhaul_opt.instance.naming import relay_namer
 from skyhaul_opt.verifier import verify
 from skyhaul_opt.workload import DEFAULT_LIMITS, WorkLimits
 
@@ -91,31 +89,21 @@ class SiteSearch:
             trial.failure = "no assignment fits the GS capacities"
             return trial
         trial.assignment = assignment
-        numbers = itertools.count(1)
-        namer = relay_namer(self.instance)
-        stations: list[NodePose] = []
-        relays: list[NodePose] = []
-        apps: dict[str, NodePose] = {}
-        routes: dict = {}
+        parts: list[tuple[GroundStationSite, Configuration | None]] = []
         used_candidates = 0
         for site in sites:
             mine = [a.id for a in self.instance.applications if assignment[a.id] == site.id]
             if not mine:
                 if site.fixed:
-                    stations.append(NodePose(site.id, site.x, site.y))
+                    parts.append((site, None))
                 continue
             solved = self._site_solution(site, mine)
             if isinstance(solved, str):
                 trial.failure = solved
                 return trial
-            gs, lifted, placed, paths = lift(solved, site, lambda: namer(next(numbers)))
-            stations.append(gs)
-            relays += lifted
-            apps.update({a.id: a for a in placed})
-            routes.update(paths)
+            parts.append((site, solved))
             used_candidates += not site.fixed
-        ordered = tuple(apps[a.id] for a in self.instance.applications)
-        merged = Configuration(stations[0], tuple(relays), ordered, routes, tuple(stations[1:]))
+        merged = merge_lifted(self.instance, parts)
         report = verify(self.instance, merged, self.target, fairness=False)
         if not report.feasible:
             trial.failure = f"merged configuration: {report.reasons[0]}"
@@ -169,13 +157,12 @@ def solve_two_step_assign(
     clock = RunClock(time_limit, progress)
 
     def solve_site(site_problem: Instance) -> Configuration:
-        left = None if time_limit is None else max(time_limit - clock.elapsed(), 0.0)
         return solve_two_step(
             site_problem,
             target_lambda,
             yaw_step_deg=yaw_step_deg,
             refine=refine,
-            time_limit=left,
+            time_limit=clock.remaining(),
             limits=limits,
         ).configuration
 

@@ -3,16 +3,20 @@
 A site's problem is the instance seen from the site: its GS UAV at the origin with the site's
 radios, and the applications assigned to it, shifted by the site's position. Any single-GS
 method solves it; :func:`lift` moves the configuration back, renames the GS to the site's id
-and the relays to ids that are unique across sites.
+and the relays to ids that are unique across sites, and :func:`merge_lifted` merges several
+sites' solutions into one configuration of the whole instance (two-step-assign's sets, the
+equal split's chains).
 """
 
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable, Iterable
+import itertools
+from collections.abc import Callable, Iterable, Sequence
 
 from skyhaul_opt.configuration.model import Configuration, NodePose, PathShare
 from skyhaul_opt.instance.model import GS_ID, GroundStationSite, Instance
+from skyhaul_opt.instance.naming import relay_namer
 
 
 def site_instance(instance: Instance, site: GroundStationSite, apps: Iterable[str]) -> Instance:
@@ -87,3 +91,42 @@ def lift(
         for sid, shares in configuration.routes.items()
     }
     return NodePose(site.id, site.x, site.y, gs.yaw), tuple(relays), apps, routes
+
+
+def merge_lifted(
+    instance: Instance, parts: Sequence[tuple[GroundStationSite, Configuration | None]]
+) -> Configuration:
+    """Site problems' configurations lifted and merged into one of the whole instance.
+
+    Parameters
+    ----------
+    instance
+        The multi-GS instance.
+    parts
+        Per site in use, in order, its site problem's configuration, or ``None`` for a GS UAV
+        that stands at its site with no route (a fixed site without applications).
+
+    Returns
+    -------
+    Configuration
+        The GS UAVs in the order of ``parts``; relays renamed to unique ids, numbered across
+        the parts in order; each session's shares from every part that routes it, in order.
+    """
+    numbers = itertools.count(1)
+    namer = relay_namer(instance)
+    stations: list[NodePose] = []
+    relays: list[NodePose] = []
+    apps: dict[str, NodePose] = {}
+    routes: dict[str, tuple[PathShare, ...]] = {}
+    for site, configuration in parts:
+        if configuration is None:
+            stations.append(NodePose(site.id, site.x, site.y))
+            continue
+        gs, lifted, placed, paths = lift(configuration, site, lambda: namer(next(numbers)))
+        stations.append(gs)
+        relays += lifted
+        apps.update({a.id: a for a in placed})
+        for sid, shares in paths.items():
+            routes[sid] = routes.get(sid, ()) + shares
+    ordered = tuple(apps[a.id] for a in instance.applications)
+    return Configuration(stations[0], tuple(relays), ordered, routes, tuple(stations[1:]))
