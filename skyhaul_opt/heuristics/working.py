@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import itertools
 import math
+from collections.abc import Iterable
 
 import numpy as np
 
@@ -192,11 +193,13 @@ class Working:
         return result
 
     # --- conversion ------------------------------------------------------------------
-    def configuration(self) -> Configuration:
-        """The configuration (relays renumbered from 1 in order of first use on the routes)."""
+    def _renumbered(
+        self, paths: Iterable[list[str]]
+    ) -> tuple[dict[str, str], tuple[NodePose, ...], tuple[NodePose, ...]]:
+        """The renaming of relays from 1 in order of first use on ``paths``, and the poses."""
         order: list[str] = []
-        for session in self.instance.sessions:
-            for node in self.routes[session.id]:
+        for path in paths:
+            for node in path:
                 if node in self.relays and node not in order:
                     order.append(node)
         rename = {old: self._name(k) for k, old in enumerate(order, start=1)}
@@ -205,6 +208,11 @@ class Working:
             for r in order
         )
         apps = tuple(NodePose(a.id, a.x, a.y, self.yaw[a.id]) for a in self.instance.applications)
+        return rename, relays, apps
+
+    def configuration(self) -> Configuration:
+        """The configuration (relays renumbered from 1 in order of first use on the routes)."""
+        rename, relays, apps = self._renumbered(self.routes[s.id] for s in self.instance.sessions)
         routes = {
             sid: (PathShare(tuple(rename.get(n, n) for n in path), 1.0),)
             for sid, path in self.routes.items()

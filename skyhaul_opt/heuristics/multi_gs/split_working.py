@@ -90,17 +90,7 @@ class SplitWorking(Working):
 
     def configuration(self) -> Configuration:
         """The configuration: shares merged into routes (equal paths summed), relays renumbered."""
-        order: list[str] = []
-        for path in self.routes.values():
-            for node in path:
-                if node in self.relays and node not in order:
-                    order.append(node)
-        rename = {old: self._name(k) for k, old in enumerate(order, start=1)}
-        relays = tuple(
-            NodePose(rename[r], float(self.position[r][0]), float(self.position[r][1]), self.yaw[r])
-            for r in order
-        )
-        apps = tuple(NodePose(a.id, a.x, a.y, self.yaw[a.id]) for a in self.instance.applications)
+        rename, relays, apps = self._renumbered(self.routes.values())
         shares: dict[str, dict[tuple[str, ...], float]] = {}
         for key, path in self.routes.items():
             renamed = tuple(rename.get(n, n) for n in path)
