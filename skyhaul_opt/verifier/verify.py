@@ -201,13 +201,11 @@ def _sessions(instance, configuration, links, radios, broken, fairness, toleranc
     down = {u.ground_station for u in uplinks if u.capacity <= 0}
     # a session with a share through a GS whose uplink is down carries nothing (its shares
     # are fixed fractions); the others share the network by progressive filling
-    valid = [
-        s
-        for s in instance.sessions
-        if s.id not in broken
-        and not any(_gs_end(s, share.path) in down for share in configuration.routes[s.id])
-    ]
-    uplinks = [u for u in uplinks if u.capacity > 0]
+    valid = [s for s in instance.sessions if s.id not in broken]
+    if down:
+        routes = configuration.routes
+        valid = [s for s in valid if all(_gs_end(s, p.path) not in down for p in routes[s.id])]
+        uplinks = [u for u in uplinks if u.capacity > 0]
     levels = {}
     if fairness and valid:
         link_index = {frozenset((link.u, link.v)): i for i, link in enumerate(links)}
