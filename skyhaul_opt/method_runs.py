@@ -160,25 +160,33 @@ def _radial(instance: Instance, target_lambda: float, params, limits, hooks, **e
     )
 
 
+def _multi_gs(
+    solver: Callable[..., SolverOutput], instance, target_lambda, params, limits, hooks, **extra
+) -> SolverOutput:
+    """A multi-GS chain method: the two-step parameters they share, and ``extra``."""
+    return _with_init_deploy(
+        lambda: solver(
+            instance,
+            target_lambda,
+            yaw_step_deg=params.yaw_step_deg,
+            refine=params.refine,
+            time_limit=params.time_limit,
+            progress=hooks.progress,
+            limits=limits,
+            **extra,
+        ),
+        params,
+    )
+
+
 def run_two_step(instance: Instance, target_lambda: float, params, limits, hooks) -> SolverOutput:
     """Two-step: the radial step, then the angular contraction (several GSs: the paper's greedy)."""
     if not instance.multi_gs:
         return _radial(instance, target_lambda, params, limits, hooks, refine=params.refine)
     from skyhaul_opt.heuristics.multi_gs.paper_greedy import solve_paper_greedy
 
-    return _with_init_deploy(
-        lambda: solve_paper_greedy(
-            instance,
-            target_lambda,
-            yaw_step_deg=params.yaw_step_deg,
-            refine=params.refine,
-            stop=params.gs_stop,
-            time_limit=params.time_limit,
-            progress=hooks.progress,
-            limits=limits,
-        ),
-        params,
-    )
+    run = (solve_paper_greedy, instance, target_lambda, params, limits, hooks)
+    return _multi_gs(*run, stop=params.gs_stop)
 
 
 def run_two_step_assign(
@@ -187,19 +195,8 @@ def run_two_step_assign(
     """Two-step-assign: GS sites chosen greedily, each application to one, two-step per GS."""
     from skyhaul_opt.heuristics.multi_gs.greedy import solve_two_step_assign
 
-    return _with_init_deploy(
-        lambda: solve_two_step_assign(
-            instance,
-            target_lambda,
-            yaw_step_deg=params.yaw_step_deg,
-            refine=params.refine,
-            gs_cost=params.gs_cost,
-            time_limit=params.time_limit,
-            progress=hooks.progress,
-            limits=limits,
-        ),
-        params,
-    )
+    run = (solve_two_step_assign, instance, target_lambda, params, limits, hooks)
+    return _multi_gs(*run, gs_cost=params.gs_cost)
 
 
 def run_air_part(instance: Instance, target_lambda: float, params, limits, hooks) -> SolverOutput:
