@@ -11,35 +11,13 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
+from importlib import import_module
+from types import ModuleType
 
 from skyhaul_opt import __version__
-from skyhaul_opt.cli import (
-    bench,
-    capacity,
-    export_mission,
-    generate,
-    migrate,
-    plot,
-    replay,
-    schema,
-    solve,
-    verify,
-)
 from skyhaul_opt.cli.flag_words import cli_message, command_flags
+from skyhaul_opt.cli.registry import COMMANDS
 from skyhaul_opt.errors import SkyhaulError
-
-COMMANDS = (
-    solve,
-    verify,
-    plot,
-    migrate,
-    export_mission,
-    replay,
-    generate,
-    bench,
-    schema,
-    capacity,
-)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -49,19 +27,39 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
+def _command_module(name: str) -> ModuleType:
+    """The module of subcommand ``name`` (``export-mission``: ``cli/export_mission.py``)."""
+    return import_module(f"skyhaul_opt.cli.{name.replace('-', '_')}")
+
+
+def _named_command(argv: Sequence[str]) -> str | None:
+    """The subcommand ``argv`` names: its first word that is not an option, if it is one."""
+    words = [word for word in argv if not word.startswith("-")]
+    return words[0] if words and words[0] in COMMANDS else None
+
+
 def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
-    """The parser of ``skyhaul`` and its subcommands (``argv``: what ``solve --help`` shows)."""
+    """The parser of ``skyhaul`` for ``argv`` (default: the process arguments).
+
+    The subcommand that ``argv`` names is registered in full (``solve``'s help shows the flags
+    of the method in ``argv``); every other subcommand only by its name and help line, which
+    is all that ``skyhaul --help`` and a misspelt command's error show.
+    """
+    argv = sys.argv[1:] if argv is None else list(argv)
     parser = _Parser(
         prog="skyhaul",
         description="Plan an airborne 60 GHz UAV backhaul: solve, verify, plot.",
     )
     parser.add_argument("--version", action="version", version=f"skyhaul_opt {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for command in COMMANDS:
-        if command is solve:
-            solve.register(commands, sys.argv[1:] if argv is None else argv)
+    named = _named_command(argv)
+    for name, summary in COMMANDS.items():
+        if name != named:
+            commands.add_parser(name, help=summary)
+        elif name == "solve":
+            _command_module(name).register(commands, argv)
         else:
-            command.register(commands)
+            _command_module(name).register(commands)
     return parser
 
 

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from skyhaul_opt.benchmarking.run_folder import RunFolder
 from skyhaul_opt.cli.arguments import SECONDS, integer
+from skyhaul_opt.cli.registry import COMMANDS
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.suites import read_suite
 
@@ -33,7 +34,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     """Add the ``bench`` subcommand."""
     parser = commands.add_parser(
         "bench",
-        help="run the gap or sim benchmark over a suite",
+        help=COMMANDS["bench"],
         description="Run every method on every instance of a suite folder (see skyhaul"
         " generate), append the results to CSV as each instance finishes, then write the"
         " Markdown report and plots. gap: heuristics vs the exact MILP and the bounds; sim: the"

@@ -30,6 +30,7 @@ from skyhaul_opt.capacity.profile_file import (
     read_profile,
 )
 from skyhaul_opt.cli.arguments import SEED, integer, real
+from skyhaul_opt.cli.registry import COMMANDS
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.safe_output import STDOUT, atomic_path, atomic_write_text, check_output_target
 
@@ -68,7 +69,7 @@ MBPS = real(above=0.0, maximum=MAX_CAP_MBPS)
 
 def register(commands: argparse._SubParsersAction) -> None:
     """Add the ``capacity`` subcommands."""
-    parser = commands.add_parser("capacity", help="fit or sample the link capacity model")
+    parser = commands.add_parser("capacity", help=COMMANDS["capacity"])
     actions = parser.add_subparsers(dest="action", required=True, parser_class=type(parser))
 
     fit = actions.add_parser(

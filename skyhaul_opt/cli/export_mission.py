@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 
 from skyhaul_opt import limits
 from skyhaul_opt.cli.arguments import MAX_LENGTH_M, real
+from skyhaul_opt.cli.registry import COMMANDS
 from skyhaul_opt.errors import InputError
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.migration import read_plan
@@ -30,7 +31,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     """Add the ``export-mission`` subcommand."""
     parser = commands.add_parser(
         "export-mission",
-        help="write a migration plan as QGC .plan or .waypoints files, one per vehicle",
+        help=COMMANDS["export-mission"],
         description="Convert a checked migration plan (skyhaul migrate) into mission files that"
         " QGroundControl, Mission Planner, ArduPilot and PX4 accept, one per vehicle, with a"
         " manifest (missions.json) that says how the vehicles are synchronized.",

@@ -6,6 +6,7 @@ import argparse
 
 from skyhaul_opt.cli.arguments import SEED
 from skyhaul_opt.cli.bench import folder
+from skyhaul_opt.cli.registry import COMMANDS
 from skyhaul_opt.suites import SUITES, generate_suite, write_suite
 from skyhaul_opt.suites.generate import paradise_variant
 from skyhaul_opt.suites.paradise import GsRadios, parse_gs_radios
@@ -26,7 +27,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     """Add the ``generate`` subcommand."""
     parser = commands.add_parser(
         "generate",
-        help="write a benchmark suite (deterministic in its seed)",
+        help=COMMANDS["generate"],
         description="Generate a benchmark suite: small (48 instances for the optimality-gap"
         " benchmark) or paradise (420 instances: the paper's simulation on synthetic zones,"
         " with an unlimited GS); paradise-enough, paradise-enough1 and paradise-enough2 are"

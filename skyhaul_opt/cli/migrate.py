@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from skyhaul_opt.cli.arguments import point
+from skyhaul_opt.cli.registry import COMMANDS
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.errors import InputError, NoSolutionError
 from skyhaul_opt.instance import read_instance
@@ -19,7 +20,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     """Add the ``migrate`` subcommand."""
     parser = commands.add_parser(
         "migrate",
-        help="plan a collision-free migration between configurations",
+        help=COMMANDS["migrate"],
         description="Plan the migration from OLD to NEW (M2BM matching, conflict colouring,"
         " altitude layers, three phases), check it, and write it. With --from-ground, give"
         " only NEW: an initial deployment from the depot.",

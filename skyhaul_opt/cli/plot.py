@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from skyhaul_opt.cli.registry import COMMANDS
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.verifier import verify
@@ -13,7 +14,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     """Add the ``plot`` subcommand."""
     parser = commands.add_parser(
         "plot",
-        help="draw a solution on a map",
+        help=COMMANDS["plot"],
         description="Draw a solution on a map. The image format follows the file extension"
         " (png, svg, pdf, ...) unless --format names it; -o - writes the image to standard"
         " output and needs --format.",

@@ -12,6 +12,7 @@ from skyhaul_opt.adaptation.outputs import ACTED, check_replay_folder, write_rep
 from skyhaul_opt.adaptation.params import ControllerParams
 from skyhaul_opt.adaptation.read import read_scenario
 from skyhaul_opt.adaptation.replay import Replay, replay
+from skyhaul_opt.cli.registry import COMMANDS
 from skyhaul_opt.params import spec_of
 
 METHOD_CHOICES = spec_of(
@@ -23,7 +24,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     """Add the ``replay`` subcommand."""
     parser = commands.add_parser(
         "replay",
-        help="replay the adaptation loop over a scenario (monitor, re-plan, migrate)",
+        help=COMMANDS["replay"],
         description="Simulate SkyHaul's control loop on a scenario's clock: the applications"
         " follow their tracks, the verifier measures every session, the controller repairs"
         " yaws or re-plans and migrates. Writes timeline.csv, events.json, the configurations,"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from skyhaul_opt.cli.registry import COMMANDS
 from skyhaul_opt.fileio import dumps_json
 
 
@@ -25,7 +26,7 @@ def schemas() -> dict[str, dict]:
 
 def register(commands: argparse._SubParsersAction) -> None:
     """Add the ``schema`` subcommand."""
-    parser = commands.add_parser("schema", help="print the JSON Schema of a file format")
+    parser = commands.add_parser("schema", help=COMMANDS["schema"])
     parser.add_argument(
         "format",
         nargs="?",

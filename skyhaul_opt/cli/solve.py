@@ -17,6 +17,7 @@ from skyhaul_opt.cli.method_flags import (
     work_limits,
 )
 from skyhaul_opt.cli.pareto import add_pareto_argument, pareto_targets, run_pareto
+from skyhaul_opt.cli.registry import COMMANDS
 from skyhaul_opt.configuration.files import write_solution
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.methods import DEFAULT_METHOD, METHODS
@@ -31,7 +32,7 @@ def register(commands: argparse._SubParsersAction, argv: Sequence[str] | None = 
     shown = chosen_method(argv)
     parser = commands.add_parser(
         "solve",
-        help="solve an instance file",
+        help=COMMANDS["solve"],
         description=f"Solve an instance and verify the result.\n\nmethods:\n{methods}\n\n"
         f"The parameters below are those of --method {shown}; skyhaul solve --method NAME"
         " --help lists another method's.",

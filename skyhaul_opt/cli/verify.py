@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from skyhaul_opt.cli.arguments import LAMBDA
+from skyhaul_opt.cli.registry import COMMANDS
 from skyhaul_opt.configuration.files import read_solution
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.verifier import verify
@@ -16,7 +17,7 @@ def register(commands: argparse._SubParsersAction) -> None:
     """Add the ``verify`` subcommand."""
     parser = commands.add_parser(
         "verify",
-        help="verify a solution file",
+        help=COMMANDS["verify"],
         description="Verify a configuration. Exit 0 when feasible, 1 when not.",
     )
     parser.add_argument("instance", help="instance file (JSON)")
