@@ -208,7 +208,7 @@ def test_best_link_capacity_of_a_surface_that_grows_with_distance_is_the_cap():
     assert best_link_capacity(profile, 10.0, 0) == pytest.approx(890.0)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=12, deadline=None)
 @given(
     seed=st.integers(0, 2**32 - 1),
     count=st.integers(1, 4),

@@ -87,9 +87,12 @@ def test_unknown_keywords_and_wrong_params_name_what_is_accepted():
 
 
 def test_the_milp_result_has_typed_statistics_and_its_summary_names_the_grid():
-    """A proven MILP optimum: status optimal, bound and time split typed, grid in the summary."""
+    """A proven MILP optimum: status optimal, bound and time split typed, grid in the summary.
+
+    Seeded by two-step (the default), so HiGHS has only the bound to prove.
+    """
     inst = sk.read_instance(ROOT / "instances/paper/exp1-near.json")
-    res = sk.solve(inst, "milp", auto_seed=False)
+    res = sk.solve(inst, "milp")
     assert res.status is sk.Status.OPTIMAL and res.relays == 1
     stats = res.statistics
     assert isinstance(stats, sk.MilpStatistics)
@@ -127,6 +130,6 @@ def test_the_milp_reports_its_model_through_logging(caplog):
 
     inst = sk.read_instance(ROOT / "instances/paper/exp1-near.json")
     with caplog.at_level(logging.INFO, logger="skyhaul_opt"):
-        sk.solve(inst, "milp", auto_seed=False)
+        sk.solve(inst, "milp")
     lines = [r.getMessage() for r in caplog.records if r.name == "skyhaul_opt.milp"]
     assert any(line.startswith("model: ") and "sites" in line for line in lines), lines

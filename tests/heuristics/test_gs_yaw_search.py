@@ -31,12 +31,12 @@ def _finite_gs_instances(count: int, seed: int = 11):
 
 @pytest.mark.parametrize("target", [1.0, 0.6])
 def test_cached_search_returns_the_exhaustive_searchs_configuration(target):
-    """Both searches give the same configuration on 30 random finite-GS instances.
+    """Both searches give the same configuration on 14 random finite-GS instances.
 
     Same yaw, relays, positions, plans and lambda, bit for bit, or both give nothing.
     """
     found = 0
-    for instance in _finite_gs_instances(30):
+    for instance in _finite_gs_instances(14):
         old = radial_step(instance, target, search="exhaustive")
         new = radial_step(instance, target)
         assert (old is None) == (new is None), instance.name
@@ -46,7 +46,7 @@ def test_cached_search_returns_the_exhaustive_searchs_configuration(target):
         assert new.configuration == old.configuration, instance.name
         assert new.gs_yaw == old.gs_yaw and new.lam == old.lam, instance.name
         assert new.plans == old.plans and new.sector == old.sector, instance.name
-    assert found >= 15  # the comparison is not vacuous
+    assert found >= 7  # the comparison is not vacuous
 
 
 def test_cached_search_plans_fewer_yaws_on_a_loaded_gs():

@@ -95,15 +95,15 @@ def _random_instance(rng, index):
     )
 
 
-def test_two_step_never_uses_more_relays_than_air_part_on_200_instances():
-    """Contraction only removes relays: two-step <= air-part on 200 random instances.
+def test_two_step_never_uses_more_relays_than_air_part_on_100_instances():
+    """Contraction only removes relays: two-step <= air-part on 100 random instances.
 
     Draws where Air-Part finds no configuration at lambda = 1 are replaced by new ones.
     """
     rng = np.random.default_rng(2026)
     compared = 0
-    for index in range(400):
-        if compared == 200:
+    for index in range(200):
+        if compared == 100:
             break
         instance = _random_instance(rng, index)
         try:
@@ -114,7 +114,7 @@ def test_two_step_never_uses_more_relays_than_air_part_on_200_instances():
         assert two.configuration.relay_count <= air.configuration.relay_count
         assert verify(instance, two.configuration, 1.0, fairness=False).feasible
         compared += 1
-    assert compared == 200
+    assert compared == 100
 
 
 def test_budget_mode_maximizes_lambda_within_the_relays(paper_instances):

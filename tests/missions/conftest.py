@@ -13,6 +13,7 @@ from skyhaul_opt import solve
 from skyhaul_opt.adaptation.world import with_applications_at
 from skyhaul_opt.instance import read_instance
 from skyhaul_opt.migration import plan_migration, read_plan, write_plan
+from skyhaul_opt.missions import MissionOptions, export_missions
 
 
 def _two_step(instance):
@@ -73,3 +74,32 @@ def paradise_plans(tmp_path_factory):
         "paradise-10 launch": (before, read_plan(folder / "launch.json")),
         "paradise-10 migration": (after, read_plan(folder / "move.json")),
     }
+
+
+@pytest.fixture(scope="session")
+def timing_plans(exp3, paradise_plans):
+    """exp3's migration and launch and the two paradise plans, as ``{name: (instance, plan)}``."""
+    instance, migration, ground = exp3
+    return {
+        "exp3 migration": (instance, migration),
+        "exp3 launch": (instance, ground),
+        **paradise_plans,
+    }
+
+
+@pytest.fixture(scope="session")
+def default_export(timing_plans):
+    """``export(name, firmware)``: that plan's ``.plan`` export at the firmware's defaults.
+
+    Each is made once per session (a 61-vehicle export re-flies every start skew, about 10 s
+    here) and only read by the tests that share it.
+    """
+    made = {}
+
+    def export(name, firmware):
+        if (name, firmware) not in made:
+            instance, plan = timing_plans[name]
+            made[name, firmware] = export_missions(instance, plan, "plan", MissionOptions(firmware))
+        return made[name, firmware]
+
+    return export

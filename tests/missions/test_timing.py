@@ -32,6 +32,8 @@ DEFAULTS = {
 }
 SKEWS = (0.0, 1.0, 2.0, 3.0, 4.0, 5.0)
 ROOT = Path(__file__).resolve().parents[2]
+# one worker runs this file, so the session's exports (default_export) are made once
+pytestmark = pytest.mark.xdist_group("mission-exports")
 
 
 def _local(origin, lat, lon):
@@ -124,27 +126,18 @@ def _reflown(export, plan, instance, firmware, skews):
             yield f"{vehicle} {skew:g} s late", {**base, vehicle: fly(vehicle, skew)}, vehicle
 
 
-def _plans(exp3, paradise_plans):
-    instance, migration, ground = exp3
-    return {
-        "exp3 migration": (instance, migration),
-        "exp3 launch": (instance, ground),
-        **paradise_plans,
-    }
-
-
 @pytest.mark.parametrize("firmware", ["ardupilot", "px4"])
 def test_files_flown_at_firmware_defaults_with_start_skews_keep_the_safety_distance(
-    exp3, paradise_plans, firmware
+    timing_plans, default_export, firmware
 ):
     """Every file re-flown at the firmware's defaults keeps the safety distance plus the margin.
 
     exp3 and two 61-66 vehicle plans, both firmwares, on time and with any one vehicle 1-5 s
     late; every vehicle may be up to ``altitude.error_m`` (2 m) above or below where it flies.
     """
-    for name, (instance, plan) in _plans(exp3, paradise_plans).items():
+    for name, (instance, plan) in timing_plans.items():
         assert instance.altitude.error == 2.0
-        export = export_missions(instance, plan, "plan", MissionOptions(firmware))
+        export = default_export(name, firmware)
         safety, error = instance.flight.safety_distance, instance.altitude.error
         for case, flown, late in _reflown(export, plan, instance, firmware, SKEWS):
             report = check_separation(flown, safety, involving=late, altitude_error=error)
@@ -172,14 +165,14 @@ def test_an_export_that_cannot_be_made_safe_is_refused_with_why(paradise_plans):
 
 @pytest.mark.parametrize("firmware", ["ardupilot", "px4"])
 def test_rally_points_are_present_deconflicted_and_on_each_vehicles_layer(
-    exp3, paradise_plans, firmware
+    timing_plans, default_export, firmware
 ):
     """One rally point per .plan, pairwise more than the safety distance apart horizontally.
 
     Each is at the vehicle's layer altitude (above its home) and listed in the manifest too.
     """
-    for instance, plan in _plans(exp3, paradise_plans).values():
-        export = export_missions(instance, plan, "plan", MissionOptions(firmware))
+    for name, (instance, plan) in timing_plans.items():
+        export = default_export(name, firmware)
         layers = {v.id: v.layer_altitude_m for v in plan.vehicles}
         points = {}
         for mission, (name, text) in zip(export.missions, export.files.items(), strict=True):
@@ -194,15 +187,17 @@ def test_rally_points_are_present_deconflicted_and_on_each_vehicles_layer(
         assert all(listed[v] is not None for v in points)
 
 
-def test_px4_waypoints_carry_the_acceptance_radius_and_no_vertical_speed_items(exp3):
+def test_px4_waypoints_carry_the_acceptance_radius_and_no_vertical_speed_items(
+    exp3, default_export
+):
     """Speed and acceptance items follow what each firmware reads.
 
     PX4: every waypoint's param2 is 2 m, DO_CHANGE_SPEED only of type 1 (PX4 reads every
     type as horizontal); ArduCopter: types 1, 2 and 3, waypoint param2 left 0 (Copter ignores it).
     """
-    instance, plan, _ = exp3
-    px4 = export_missions(instance, plan, "plan", MissionOptions("px4"))
-    ardupilot = export_missions(instance, plan, "plan", MissionOptions("ardupilot"))
+    instance = exp3[0]
+    px4 = default_export("exp3 migration", "px4")
+    ardupilot = default_export("exp3 migration", "ardupilot")
     for text in px4.files.values():
         items = parse_plan(text, "px4")[0]
         assert all(i.params[1] == 2.0 for i in items if i.command == 16)
@@ -249,22 +244,22 @@ MAVLINK_NAMES = {"DO_CHANGE_SPEED", "CONDITION_YAW", "NAV_DELAY", "SYSTEM_TIME"}
 
 
 @pytest.mark.parametrize("firmware", ["ardupilot", "px4"])
-def test_the_manifest_names_only_parameters_of_its_firmware(exp3, paradise_plans, firmware):
+def test_the_manifest_names_only_parameters_of_its_firmware(timing_plans, default_export, firmware):
     """The manifest names no parameter of the other firmware.
 
     Every parameter-like name in its notes, warnings and speeds belongs to the target firmware
     (or is a MAVLink command or message).
     """
     other = "px4" if firmware == "ardupilot" else "ardupilot"
-    for instance, plan in _plans(exp3, paradise_plans).values():
-        manifest = export_missions(instance, plan, "plan", MissionOptions(firmware)).manifest
+    for name in timing_plans:
+        manifest = default_export(name, firmware).manifest
         text = json.dumps([manifest["notes"], manifest["warnings"], manifest["flown_at"]])
         names = set(re.findall(r"\b[A-Z][A-Z0-9]*(?:_[A-Z0-9]+)+\b", text))
         assert names <= PARAMETERS[firmware] | MAVLINK_NAMES, names - PARAMETERS[firmware]
         assert not names & PARAMETERS[other]
 
 
-def test_utc_manifests_carry_the_checklist_and_hold_ones_none(exp3):
+def test_utc_manifests_carry_the_checklist_and_hold_ones_none(exp3, default_export):
     """``sync="utc"``: the checklist (GPS time valid on every vehicle, the watchdog); hold: none."""
     import datetime as dt
 
@@ -273,7 +268,7 @@ def test_utc_manifests_carry_the_checklist_and_hold_ones_none(exp3):
     utc = export_missions(instance, plan, "wpl", MissionOptions("ardupilot", "utc", start))
     checklist = " ".join(utc.manifest["sync"]["checklist"])
     assert "GPS time" in checklist and "Watchdog" in checklist
-    hold = export_missions(instance, plan, "plan", MissionOptions("ardupilot"))
+    hold = default_export("exp3 migration", "ardupilot")
     assert hold.manifest["sync"]["checklist"] == [] and hold.manifest["sync"]["method"] == "hold"
 
 
@@ -299,7 +294,7 @@ def test_vehicle_parameters_are_read_from_parm_params_and_json(tmp_path):
         read_vehicle_params(tmp_path / "neg.parm", "ardupilot")
 
 
-def test_given_parameters_change_how_the_files_are_flown_and_timed(exp3, tmp_path):
+def test_given_parameters_change_how_the_files_are_flown_and_timed(exp3, default_export, tmp_path):
     """Given parameters change the default margin and are named in the manifest.
 
     PX4 with MPC_Z_V_AUTO_DN at the plan's 2 m/s gets a smaller margin than at PX4's 1.5 m/s.
@@ -310,7 +305,7 @@ def test_given_parameters_change_how_the_files_are_flown_and_timed(exp3, tmp_pat
     )
     model = read_vehicle_params(tmp_path / "fast.params", "px4")
     given = export_missions(instance, plan, "plan", MissionOptions("px4", model=model))
-    default = export_missions(instance, plan, "plan", MissionOptions("px4"))
+    default = default_export("exp3 migration", "px4")
     assert given.manifest["sync"]["margin_s"] <= default.manifest["sync"]["margin_s"]
     assert "fast.params" in given.manifest["flown_at"]["vehicle"]
 

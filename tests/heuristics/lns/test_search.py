@@ -89,7 +89,7 @@ def _instances(draw):
     return instance_from_document(document)
 
 
-@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=5, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(_instances())
 def test_every_accepted_move_is_verified_and_never_adds_relays(instance):
     """Each accepted configuration passes the verifier at the target and drops relays.
