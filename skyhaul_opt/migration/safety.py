@@ -1,8 +1,8 @@
 """Independent safety checker: the exact minimum 3-D separation of timed trajectories.
 
 Each trajectory is piecewise linear in time: breakpoints ``(t, x, y, z)``, the vehicle holding
-its last position afterwards. Between consecutive breakpoints of the union of all trajectories,
-every vehicle moves linearly, so the squared distance of a pair is a quadratic in time whose
+its last position afterwards. Between consecutive breakpoints of a pair's two trajectories,
+both vehicles move linearly, so the squared distance of the pair is a quadratic in time whose
 minimum on the interval is found in closed form. Every pair and every interval is checked; the
 checker knows nothing of how the plan was made.
 
@@ -93,22 +93,21 @@ def check_separation(
     names = sorted(trajectories)
     if len(names) < 2:
         return SafetyReport(float("inf"), None, None, safety, altitude_error=altitude_error)
-    times = np.unique(np.concatenate([trajectories[n][:, 0] for n in names]))
-    if len(times) == 1:
-        times = np.array([times[0], times[0] + 1.0])
-    pos = np.stack([positions_at(trajectories[n], times) for n in names], axis=1)  # (T, U, 3)
     a, b = np.triu_indices(len(names), k=1)
     if involving is not None:
         k = names.index(involving)
         mine = (a == k) | (b == k)
         a, b = a[mine], b[mine]
-    start = pos[:-1, a, :] - pos[:-1, b, :]  # (T-1, P, 3) relative position at interval starts
-    end = pos[1:, a, :] - pos[1:, b, :]
+    times = _pair_times([trajectories[n][:, 0] for n in names], a, b)  # (T, P)
+    relative = _positions(trajectories, names, a, times) - _positions(
+        trajectories, names, b, times
+    )  # (T, P, 3)
+    start, end = relative[:-1], relative[1:]  # at the start and end of each interval
     if altitude_error > 0:
         gap, s = _closest_with_vertical_slack(start, end, 2.0 * altitude_error)
     else:
         gap, s = _closest(start, end)
-    when = times[:-1, None] + s * np.diff(times)[:, None]
+    when = times[:-1] + s * np.diff(times, axis=0)
     pair_min = gap.min(axis=0)
     pair_arg = gap.argmin(axis=0)
     best = int(np.argmin(pair_min))
@@ -124,6 +123,37 @@ def check_separation(
         violations=violations,
         altitude_error=altitude_error,
     )
+
+
+def _pair_times(breakpoints: list[np.ndarray], a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``(T, P)``: per pair ``(a[p], b[p])``, the sorted breakpoint times of both vehicles.
+
+    Between consecutive ones both move linearly (each holds outside its own span), so these
+    are all the times a pair's closest approach needs. Shorter columns are padded by repeating
+    their last time, which adds intervals of length zero and changes no minimum.
+    """
+    padded = np.empty((len(breakpoints), max(len(t) for t in breakpoints)))
+    for row, t in zip(padded, breakpoints, strict=True):
+        row[: len(t)], row[len(t) :] = t, t[-1]
+    times = np.sort(np.concatenate([padded[a], padded[b]], axis=1), axis=1).T
+    if len(times) == 1:  # two single-instant trajectories: one interval of length zero
+        times = np.concatenate([times, times])
+    return times
+
+
+def _positions(
+    trajectories: dict[str, np.ndarray], names: list[str], which: np.ndarray, times: np.ndarray
+) -> np.ndarray:
+    """``(T, P, 3)``: the position of vehicle ``names[which[p]]`` at each time of column p."""
+    out = np.empty((*times.shape, 3))
+    order = np.argsort(which, kind="stable")
+    vehicles, first = np.unique(which[order], return_index=True)
+    for vehicle, columns in zip(vehicles, np.split(order, first[1:]), strict=True):
+        trajectory = trajectories[names[vehicle]]
+        at = times[:, columns]
+        for k in range(3):
+            out[:, columns, k] = np.interp(at, trajectory[:, 0], trajectory[:, k + 1])
+    return out
 
 
 def _closest(start: np.ndarray, end: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
