@@ -73,13 +73,16 @@ def test_methods_without_a_curve_are_refused():
 
 
 def test_command_writes_the_csv_and_the_plot(skyhaul, tmp_path):
-    """skyhaul solve --pareto writes the CSV (knee marked) and a PNG beside it."""
+    """skyhaul solve --pareto writes the CSV (knee marked) and a PNG beside it.
+
+    two-step's curve on exp1-far (lns's, which the tests above check, takes twice as long).
+    """
     out = tmp_path / "curve.csv"
-    result = skyhaul("solve", PAPER / "exp1-far.json", "--method", "lns", "--pareto", out)
+    result = skyhaul("solve", PAPER / "exp1-far.json", "--method", "two-step", "--pareto", out)
     assert result.returncode == 0, result.stderr
     rows = list(csv.DictReader(out.open()))
-    assert [r["budget"] for r in rows] == ["0", "1", "2"]
-    assert [r["knee"] for r in rows] == ["False", "True", "False"]
+    assert [r["budget"] for r in rows] == [str(k) for k in range(7)]
+    assert [r["knee"] for r in rows] == ["False", "True"] + ["False"] * 5
     assert (tmp_path / "curve.png").read_bytes()[:4] == b"\x89PNG"
     assert "<- knee" in result.stdout
 
