@@ -82,21 +82,28 @@ def test_straight_chains_equal_line_brute_force():
 
 
 def _zigzag_brute(distance, first_max, other_max, delta, shortest, step, hops_max=4):
-    """Fewest hops, then shortest first hop, over hop lengths on a grid (up to 4 hops)."""
+    """Fewest hops, then shortest first hop, over hop lengths on a grid (up to 4 hops).
+
+    Every combination of the later hops is tried with every first hop, as arrays: a chain
+    ``(L1, L2, ...)`` reaches ``hypot((odd + even) cos d, (odd - even) sin d)``, with ``odd``
+    the sum of hops 1, 3, ... and ``even`` of hops 2, 4, ... (what ``reach`` computes).
+    """
+    firsts = np.arange(shortest, first_max + 1e-9, step)
+    others = np.arange(shortest, other_max + 1e-9, step)
+    cos, sin = math.cos(delta), math.sin(delta)
     for hops in range(1, hops_max + 1):
-        firsts = np.arange(shortest, first_max + 1e-9, step)
-        others = np.arange(shortest, other_max + 1e-9, step)
-        best = None
-        for rest in itertools.product(others, repeat=hops - 1):
-            for first in firsts:
-                if best is not None and first >= best:
-                    break
-                value = reach((first, *rest), delta)
-                if (abs(value - distance) <= step) if hops == 1 else (value >= distance):
-                    best = first
-                    break
-        if best is not None:
-            return hops, best
+        if hops == 1:
+            ok = np.abs(firsts - distance) <= step
+        else:
+            rest = np.array(list(itertools.product(others, repeat=hops - 1)))  # hops 2, 3, ...
+            odd = firsts[None, :] + rest[:, 1::2].sum(axis=1)[:, None]
+            even = rest[:, 0::2].sum(axis=1)[:, None]
+            ok = np.zeros(len(firsts), dtype=bool)
+            for rows in np.array_split(np.arange(len(rest)), max(1, len(rest) // 20000)):
+                value = np.hypot((odd[rows] + even[rows]) * cos, (odd[rows] - even[rows]) * sin)
+                ok |= (value >= distance).any(axis=0)
+        if ok.any():
+            return hops, float(firsts[ok][0])
     return None
 
 
