@@ -91,11 +91,16 @@ def test_a_window_where_highs_misreports_its_objective_still_solves():
 
 
 def test_the_window_by_the_gs_finds_the_milps_count_on_exp1_far():
-    """From two-step's 6 relays on exp1-far, the move reaches 2 (the full MILP's count)."""
+    """From two-step's 6 relays on exp1-far, the move reaches 2 (the full MILP's count).
+
+    Each window gets 30 s instead of the default 4 s: the claim is what the move finds, and a
+    slow machine once stopped a window at 4 s with 3 relays.
+    """
     instance, incumbent = _seed("exp1-far")
     assert incumbent.relay_count == 6
     current, steps = incumbent, 0
-    while (found := milp_window_move(instance, current, 1.0, RunClock(60.0))) is not None:
+    patient = WindowSettings(seconds=30.0)
+    while (found := milp_window_move(instance, current, 1.0, RunClock(300.0), patient)) is not None:
         assert found.relay_count < current.relay_count
         current, steps = found, steps + 1
     assert steps >= 1 and current.relay_count == 2
