@@ -53,9 +53,9 @@ class SafetyReport:
 
 
 def positions_at(trajectory: np.ndarray, times: np.ndarray) -> np.ndarray:
-    """Interpolated positions ``(len(times), 3)`` of one trajectory (held outside its span)."""
+    """Interpolated positions ``(*times.shape, 3)`` of one trajectory (held outside its span)."""
     t = trajectory[:, 0]
-    return np.column_stack([np.interp(times, t, trajectory[:, k]) for k in (1, 2, 3)])
+    return np.stack([np.interp(times, t, trajectory[:, k]) for k in (1, 2, 3)], axis=-1)
 
 
 def check_separation(
@@ -135,10 +135,8 @@ def _pair_times(breakpoints: list[np.ndarray], a: np.ndarray, b: np.ndarray) -> 
     padded = np.empty((len(breakpoints), max(len(t) for t in breakpoints)))
     for row, t in zip(padded, breakpoints, strict=True):
         row[: len(t)], row[len(t) :] = t, t[-1]
-    times = np.sort(np.concatenate([padded[a], padded[b]], axis=1), axis=1).T
-    if len(times) == 1:  # two single-instant trajectories: one interval of length zero
-        times = np.concatenate([times, times])
-    return times
+    # at least two rows (one per vehicle), so two single instants give one zero-length interval
+    return np.sort(np.concatenate([padded[a], padded[b]], axis=1), axis=1).T
 
 
 def _positions(
@@ -149,10 +147,7 @@ def _positions(
     order = np.argsort(which, kind="stable")
     vehicles, first = np.unique(which[order], return_index=True)
     for vehicle, columns in zip(vehicles, np.split(order, first[1:]), strict=True):
-        trajectory = trajectories[names[vehicle]]
-        at = times[:, columns]
-        for k in range(3):
-            out[:, columns, k] = np.interp(at, trajectory[:, 0], trajectory[:, k + 1])
+        out[:, columns] = positions_at(trajectories[names[vehicle]], times[:, columns])
     return out
 
 
